@@ -1,0 +1,66 @@
+"""``guidesim bench``: µs per 1 kHz tick, raw floor versus the whole loop.
+
+(a) raw floor: one ``mj_step`` of the scene plus one Pinocchio dynamics call
+    (``computeAllTerms``) on the same model — what any controller on this stack pays;
+(b) whole loop: :meth:`Simulation.tick` on the helix in combined mode (plant, sensor
+    models, conditioning, both controller loops, logging).
+Both in one process, interleaved in rounds, best round reported (the least disturbed by the
+machine's other work), plus the median.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from app.scenario import load_scenario
+from app.simulation import SimConfig, Simulation
+from assets import MODEL_XML, SCENE_XML
+
+
+def _floor_round(n: int) -> float:
+    m = mujoco.MjModel.from_xml_path(str(SCENE_XML))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    pm = pin.buildModelFromMJCF(str(MODEL_XML))
+    pd = pm.createData()
+    q = d.qpos[:6].copy()
+    v = np.zeros(6)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        mujoco.mj_step(m, d)
+        pin.computeAllTerms(pm, pd, q, v)
+    return (time.perf_counter() - t0) / n * 1e6
+
+
+def _loop_round(sim: Simulation, n: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(n):
+        sim.tick()
+    return (time.perf_counter() - t0) / n * 1e6
+
+
+def run_bench(rounds: int = 5, ticks: int = 3000) -> dict[str, float]:
+    scenario = load_scenario("helix-cvf")
+    sim = Simulation(
+        scenario.path, SimConfig(), scenario.schedule(0), capacity=rounds * ticks + 1000
+    )
+    _loop_round(sim, 500)  # warm-up: past the tare
+    floors, loops = [], []
+    for _ in range(rounds):
+        floors.append(_floor_round(ticks))
+        loops.append(_loop_round(sim, ticks))
+    floor, loop = min(floors), min(loops)
+    return {
+        "raw_floor_us": floor,
+        "whole_loop_us": loop,
+        "ratio": loop / floor,
+        "raw_floor_median_us": statistics.median(floors),
+        "whole_loop_median_us": statistics.median(loops),
+        "rounds": rounds,
+        "ticks_per_round": ticks,
+    }

@@ -1,0 +1,141 @@
+"""The ``guidesim`` command line.
+
+    guidesim run SCENARIO|FILE --out DIR [--inner NAME] [--set KEY=VALUE]... [--seed N]
+    guidesim bench [--json]
+    guidesim validate-path FILE
+
+Bad input ends with exit code 2 and one line on stderr, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path as FsPath
+
+from controllers import INNER_LOOPS
+
+EXIT_BAD_INPUT = 2
+
+
+def _progress_bar(label: str):  # type: ignore[no-untyped-def]
+    if not sys.stderr.isatty():
+        return None
+
+    def show(i: int, n: int) -> None:
+        if i % 1000:
+            return
+        frac = i / max(n, 1)
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r{label} [{bar:<30}] {100 * frac:5.1f} %")
+        if i + 1000 >= n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+    return show
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from app.runner import make_config, run_scenario, write_outputs
+    from app.scenario import load_scenario
+    from app.settings import parse_set_args
+
+    scenario = load_scenario(args.scenario)
+    overrides = parse_set_args(args.set or [])
+    if args.path:
+        from app.scenario import resolve_path
+
+        scenario.path = resolve_path(args.path, None)
+    config = make_config(scenario, inner=args.inner, overrides=overrides, seed=args.seed)
+    result = run_scenario(scenario, config, _progress_bar(scenario.name))
+    out = FsPath(args.out)
+    write_outputs(result, out, plots=not args.no_plots)
+    s = result.summary
+    cart = ", ".join(f"{v:.4f}" for v in s["rmse_cart_mm"])
+    print(
+        f"{scenario.name} ({config.inner}): path RMSE {s['rmse_path_mm']:.4f} mm, "
+        f"cart RMSE [{cart}] mm, final s {s['final_s']:.4f}, "
+        f"max speed {s['max_speed_mps'] * 1e3:.1f} mm/s, "
+        f"{s['wall_s']:.1f} s wall -> {out}"
+    )
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from app.bench import run_bench
+
+    res = run_bench(rounds=args.rounds)
+    if args.json:
+        print(json.dumps(res, indent=2))
+    else:
+        floor, loop = res["raw_floor_us"], res["whole_loop_us"]
+        print(f"raw floor (mj_step + Pinocchio computeAllTerms): {floor:.1f} us/tick")
+        print(f"whole loop (plant, sensors, both loops, logging): {loop:.1f} us/tick")
+        print(
+            f"ratio: {res['ratio']:.2f}  (best of {res['rounds']} rounds; medians "
+            f"{res['raw_floor_median_us']:.1f} / {res['whole_loop_median_us']:.1f} us)"
+        )
+    return 0
+
+
+def cmd_validate_path(args: argparse.Namespace) -> int:
+    from app.reachability import check_reachable, summary_line
+    from paths import load_path
+
+    path = load_path(args.file)
+    reach = check_reachable(path)
+    print(summary_line(path, reach))
+    return 0 if reach.reachable else 1
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="guidesim",
+        description="Compliant human-robot collaboration with accurate path tracking "
+        "(HIWIN RA605 in MuJoCo).",
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="run a scenario headless and write its results")
+    r.add_argument("scenario", help="linear, helix-fm, helix-fam, helix-cvf, or a scenario file")
+    r.add_argument("--out", required=True, help="output directory")
+    r.add_argument("--inner", default="smc", choices=INNER_LOOPS, help="inner-loop controller")
+    r.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a parameter, e.g. admittance.c_min=400 (repeatable)",
+    )
+    r.add_argument("--seed", type=int, default=0, help="noise and mismatch seed")
+    r.add_argument("--path", help="follow this path (built-in name or path file) instead")
+    r.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    r.set_defaults(func=cmd_run)
+
+    b = sub.add_parser("bench", help="microseconds per 1 kHz tick: raw floor vs whole loop")
+    b.add_argument("--json", action="store_true")
+    b.add_argument("--rounds", type=int, default=5)
+    b.set_defaults(func=cmd_bench)
+
+    v = sub.add_parser("validate-path", help="check a path file and its reachability")
+    v.add_argument("file")
+    v.set_defaults(func=cmd_validate_path)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    from app.errors import USER_ERRORS
+
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except USER_ERRORS as exc:
+        print(f"guidesim: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("guidesim: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,23 @@
+"""The errors a user can cause with bad input; the CLI prints them as one line."""
+
+from __future__ import annotations
+
+from app.plant import PlantDivergedError
+from app.realism import RealismError
+from app.scenario import ScenarioError
+from app.settings import SettingError
+from controllers import ControllerConfigError
+from controllers.ik import IKError
+from paths import PathError, PathFileError
+
+USER_ERRORS: tuple[type[BaseException], ...] = (
+    ScenarioError,
+    SettingError,
+    RealismError,
+    ControllerConfigError,
+    PathFileError,
+    PathError,
+    IKError,
+    PlantDivergedError,
+    OSError,
+)

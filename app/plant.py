@@ -1,0 +1,109 @@
+"""The simulated robot: the one place that owns MuJoCo's MjModel/MjData.
+
+It exposes what a real cell exposes to its controller (quantised encoders, a noisy biased F/T
+reading, torque commands) and, separately and only for logging and the human's hand, the
+simulator's truth (TCP position, the applied push).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from app.realism import Realism
+from assets import FT_FORCE_SENSOR, SCENE_XML, TCP_SITE, TOOL_BODY
+
+
+class PlantDivergedError(RuntimeError):
+    """The simulation produced a non-finite state or a MuJoCo instability warning."""
+
+
+class Plant:
+    """MuJoCo RA605 at 1 kHz with the realism settings applied."""
+
+    NOISE_BLOCK = 4096  # pre-drawn F/T noise samples
+
+    def __init__(self, realism: Realism | None = None, scene_xml: str | None = None) -> None:
+        self.realism = realism or Realism()
+        self.model = mujoco.MjModel.from_xml_path(str(scene_xml or SCENE_XML))
+        if not self.realism.coulomb_friction:
+            self.model.dof_frictionloss[:] = 0.0
+        self.data = mujoco.MjData(self.model)
+        self.dt = float(self.model.opt.timestep)
+        self.tool_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, TOOL_BODY)
+        self.tcp_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, TCP_SITE)
+        sid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SENSOR, FT_FORCE_SENSOR)
+        self.ft_adr = int(self.model.sensor_adr[sid])
+        self.torque_limit = np.abs(self.model.actuator_ctrlrange[:, 1]).copy()  # (6,) [N m]
+        self.q_lower = self.model.jnt_range[:6, 0].copy()
+        self.q_upper = self.model.jnt_range[:6, 1].copy()
+        self.home = self.model.key("home").qpos[:6].copy()
+        self._res = self.realism.encoder_resolution
+        self._bias = np.array(self.realism.ft_bias_n, dtype=float)
+        self.push = np.zeros(3)  # human force at the TCP, world frame [N]
+        self.reset(self.home)
+
+    def reset(self, q: np.ndarray, seed: int | None = None) -> None:
+        """Put the arm at rest at joint angles q (6,) [rad]; restart the noise stream."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:6] = q
+        self.data.qvel[:] = 0.0
+        self.push = np.zeros(3)
+        mujoco.mj_forward(self.model, self.data)
+        self._rng = np.random.default_rng(self.realism.seed if seed is None else seed)
+        self._noise = np.empty((0, 3))
+        self._noise_i = 0
+        self.time = 0.0
+
+    # -- what the controller sees --------------------------------------------------------
+    def read_encoders(self) -> np.ndarray:
+        """Joint angles (6,) quantised to the encoder resolution [rad]."""
+        res = self._res
+        return np.round(self.data.qpos[:6] / res) * res
+
+    def read_ft(self) -> np.ndarray:
+        """Raw F/T force (3,), sensor frame [N]: true reading + bias + white noise."""
+        i = self._noise_i
+        if i >= len(self._noise):
+            sigma = self.realism.ft_noise_n
+            self._noise = self._rng.normal(0.0, sigma, size=(self.NOISE_BLOCK, 3))
+            i = 0
+        self._noise_i = i + 1
+        return self.data.sensordata[self.ft_adr : self.ft_adr + 3] + self._bias + self._noise[i]
+
+    # -- what the world does -------------------------------------------------------------
+    def set_push(self, f_world: np.ndarray) -> None:
+        """Human force (3,) [N], world frame, applied at the TCP from the next step on."""
+        self.push = np.asarray(f_world, dtype=float)
+
+    def step(self, tau: np.ndarray) -> None:
+        """Apply joint torques τ (6,) [N m] (saturated by the drives) for one period."""
+        d = self.data
+        f = self.push
+        lever = d.site_xpos[self.tcp_id] - d.xipos[self.tool_id]  # CoM → TCP [m]
+        xfrc = d.xfrc_applied[self.tool_id]
+        xfrc[:3] = f
+        xfrc[3:] = np.cross(lever, f)
+        d.ctrl[:6] = tau
+        mujoco.mj_step(self.model, d)
+        self.time += self.dt
+
+    def check(self) -> None:
+        """Raise :class:`PlantDivergedError` on a non-finite state or a MuJoCo warning."""
+        d = self.data
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            raise PlantDivergedError(f"non-finite state at t={self.time:.3f} s")
+        bad = int(mujoco.mjtWarning.mjWARN_BADQACC)
+        if d.warning[bad].number > 0:
+            msg = f"MuJoCo reported an unstable acceleration at t={self.time:.3f} s"
+            raise PlantDivergedError(msg)
+
+    # -- truth, for logging only -----------------------------------------------------------
+    @property
+    def q_true(self) -> np.ndarray:
+        return self.data.qpos[:6]
+
+    @property
+    def tcp_true(self) -> np.ndarray:
+        """TCP position (3,) in the base (world) frame [m]."""
+        return self.data.site_xpos[self.tcp_id]

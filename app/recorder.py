@@ -1,0 +1,70 @@
+"""Per-tick trajectory log: a preallocated array, written to ``trajectory.csv``."""
+
+from __future__ import annotations
+
+from pathlib import Path as FsPath
+
+import numpy as np
+
+COLUMNS: tuple[str, ...] = (
+    "t",  # time [s]
+    "s",  # path parameter [-]
+    "x",
+    "y",
+    "z",  # actual TCP, base frame [m] (simulator truth, for evaluation)
+    "xd",
+    "yd",
+    "zd",  # desired r_d [m]
+    *(f"q{i}" for i in range(1, 7)),  # joint angles [rad] (truth)
+    *(f"qd{i}" for i in range(1, 7)),  # desired joint angles q_d [rad]
+    "fx",
+    "fy",
+    "fz",  # conditioned force f_ext, base frame [N]
+    "ft",
+    "fn",
+    "fb",  # its TNB components [N]
+    "v",  # commanded speed along the path [m/s]
+    "c",  # virtual damping [N s/m]
+    "mode",  # 0 virtual force, 1 human, 2 at goal, 3 at start
+    *(f"tau{i}" for i in range(1, 7)),  # commanded joint torque [N m]
+    "hx",
+    "hy",
+    "hz",  # force the (scripted or mouse) human applied, world [N] (truth)
+    "gain",  # constraint-awareness factor on the admittance gain [-]
+)
+INDEX = {name: i for i, name in enumerate(COLUMNS)}
+
+
+class Recorder:
+    """Grows in blocks; ``rows`` is a (n, len(COLUMNS)) view of what was recorded."""
+
+    BLOCK = 10_000
+
+    def __init__(self, capacity: int = BLOCK) -> None:
+        self.buf = np.zeros((max(capacity, 1), len(COLUMNS)))
+        self.n = 0
+
+    def next_row(self) -> np.ndarray:
+        if self.n >= len(self.buf):
+            self.buf = np.concatenate([self.buf, np.zeros((self.BLOCK, len(COLUMNS)))])
+        row = self.buf[self.n]
+        self.n += 1
+        return row
+
+    @property
+    def rows(self) -> np.ndarray:
+        return self.buf[: self.n]
+
+    def column(self, name: str) -> np.ndarray:
+        return self.rows[:, INDEX[name]]
+
+    def write_csv(self, file: str | FsPath) -> None:
+        fmt = ["%.9g"] * len(COLUMNS)
+        fmt[INDEX["mode"]] = "%d"
+        np.savetxt(file, self.rows, delimiter=",", header=",".join(COLUMNS), comments="", fmt=fmt)
+
+
+def read_csv(file: str | FsPath) -> dict[str, np.ndarray]:
+    """Columns of a ``trajectory.csv`` by name."""
+    data = np.genfromtxt(file, delimiter=",", names=True)
+    return {name: np.asarray(data[name]) for name in data.dtype.names or ()}

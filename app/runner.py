@@ -1,0 +1,114 @@
+"""Run a scenario headless and write its results (``guidesim run``)."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path as FsPath
+from typing import Any
+
+import numpy as np
+
+from app.metrics import s_change_in_windows, summarize
+from app.realism import Realism
+from app.scenario import Scenario
+from app.settings import apply_overrides
+from app.simulation import SimConfig, Simulation
+from controllers import ControllerParams
+
+
+@dataclass
+class RunResult:
+    scenario: Scenario
+    config: SimConfig
+    rows: np.ndarray  # (N, len(COLUMNS)) the trajectory
+    summary: dict[str, Any]
+    sim: Simulation
+
+
+def make_config(
+    scenario: Scenario,
+    *,
+    inner: str = "smc",
+    overrides: dict[str, Any] | None = None,
+    seed: int = 0,
+    realism: Realism | None = None,
+) -> SimConfig:
+    """Scenario overrides first, then the command line's (which win)."""
+    base_realism = realism or Realism(seed=seed)
+    params, real = apply_overrides(ControllerParams(), base_realism, scenario.overrides)
+    params, real = apply_overrides(params, real, overrides or {})
+    if real.seed != seed and "realism.seed" not in (overrides or {}):
+        real = Realism(**{**asdict(real), "seed": seed})
+    return SimConfig(params=params, realism=real, inner=inner, seed=seed)
+
+
+def run_scenario(
+    scenario: Scenario,
+    config: SimConfig,
+    progress=None,  # type: ignore[no-untyped-def]
+) -> RunResult:
+    n = round(scenario.duration_s / 0.001) + 1
+    sim = Simulation(scenario.path, config, scenario.schedule(config.seed), capacity=n)
+    wall0 = time.perf_counter()
+    sim.run(scenario.duration_s, progress)
+    wall = time.perf_counter() - wall0
+    assert sim.recorder is not None
+    rows = sim.recorder.rows.copy()
+    summary: dict[str, Any] = {
+        "scenario": scenario.name,
+        "inner": config.inner,
+        "seed": config.seed,
+        "duration_s": scenario.duration_s,
+        "wall_s": wall,
+        "us_per_tick": wall / max(len(rows), 1) * 1e6,
+        "path": scenario.path.to_spec(),
+        "path_length_m": scenario.path.length,
+        **summarize(rows, scenario.path, sim.dt),
+        "top_speed_limit_mps": config.params.admittance.top_speed,
+        "realism": config.realism.as_dict(),
+        "params": _jsonable(asdict(config.params)),
+    }
+    checks = scenario.spec.checks
+    if "z_push_windows" in checks:
+        summary["s_change_in_z_pushes"] = s_change_in_windows(rows, checks["z_push_windows"])
+    if "regions" in checks:
+        t = rows[:, 0]
+        s = rows[:, 1]
+        summary["regions"] = [
+            {
+                "t0": t0,
+                "t1": t1,
+                "s_min": float(s[(t >= t0) & (t <= t1)].min()),
+                "s_max": float(s[(t >= t0) & (t <= t1)].max()),
+            }
+            for t0, t1 in checks["regions"]
+        ]
+    return RunResult(scenario, config, rows, summary, sim)
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    return obj
+
+
+def write_outputs(result: RunResult, out_dir: FsPath, plots: bool = True) -> list[FsPath]:
+    """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    assert result.sim.recorder is not None
+    csv = out_dir / "trajectory.csv"
+    result.sim.recorder.write_csv(csv)
+    summary = out_dir / "summary.json"
+    summary.write_text(json.dumps(result.summary, indent=2) + "\n")
+    written = [csv, summary]
+    if plots:
+        from app.plots import plot_run
+
+        written += plot_run(result.rows, result.scenario.path, out_dir, result.scenario.name)
+    return written

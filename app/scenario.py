@@ -1,0 +1,176 @@
+"""Scenario files: a path, a scripted human, parameter overrides and a duration.
+
+Versioned JSON validated with pydantic; every problem is one line naming the field::
+
+    {"format": "guidesim-scenario", "version": 1, "name": "helix-cvf",
+     "description": "...",
+     "path": "paper-helix",                 # a built-in name, a path file, or an inline spec
+     "duration_s": 50,
+     "set": {"admittance.f_v": 40},         # same keys as `guidesim run --set`
+     "pushes": [{"start_s": 30, "end_s": 34, "frame": "tnb", "direction": [-1, 0, 0],
+                 "magnitude_n": 30, "ramp_s": 0.5, "tremor_n": 0.5}],
+     "checks": {"z_push_windows": [[59.5, 63.5]]}}   # optional, for the report
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from importlib import resources
+from pathlib import Path as FsPath
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from app.forces import ForceSchedule, Push
+from paths import BUILTIN_PATHS, Path, PathFileError, load_path, path_from_spec
+
+FORMAT = "guidesim-scenario"
+VERSIONS = (1,)
+MAX_BYTES = 1_000_000
+
+
+class ScenarioError(ValueError):
+    """A scenario file or name is invalid; the message is one line naming the problem."""
+
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class PushModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    start_s: Finite = Field(ge=0)
+    end_s: Finite = Field(ge=0)
+    direction: tuple[Finite, Finite, Finite]
+    magnitude_n: Finite = Field(ge=0, le=2000)
+    frame: Literal["base", "tnb"] = "base"
+    ramp_s: Finite = Field(default=0.3, ge=0, le=60)
+    tremor_n: Finite = Field(default=0.0, ge=0, le=200)
+
+    @field_validator("direction")
+    @classmethod
+    def _nonzero(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if math.sqrt(sum(x * x for x in v)) < 1e-9:
+            raise ValueError("must not be the zero vector")
+        return v
+
+
+class ScenarioModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    format: Literal["guidesim-scenario"]
+    version: int
+    name: str = Field(min_length=1, max_length=100)
+    description: str = Field(default="", max_length=5000)
+    path: str | dict[str, Any]
+    duration_s: Finite = Field(gt=0, le=3600)
+    set: dict[str, float | str | list[float]] = Field(default_factory=dict)
+    pushes: list[PushModel] = Field(default_factory=list, max_length=1000)
+    checks: dict[str, list[list[Finite]]] = Field(default_factory=dict)
+
+    @field_validator("version")
+    @classmethod
+    def _version(cls, v: int) -> int:
+        if v not in VERSIONS:
+            raise ValueError(f"unsupported version {v} (supported: {list(VERSIONS)})")
+        return v
+
+
+class Scenario:
+    """A loaded scenario: the path object, the force schedule and the overrides."""
+
+    def __init__(self, spec: ScenarioModel, path: Path, source: str) -> None:
+        self.spec = spec
+        self.name = spec.name
+        self.path = path
+        self.source = source
+        self.duration_s = float(spec.duration_s)
+        self.overrides: dict[str, Any] = dict(spec.set)
+        for i, p in enumerate(spec.pushes):
+            if p.end_s <= p.start_s:
+                raise ScenarioError(f"pushes.{i}.end_s: must be > start_s")
+        self.pushes = [Push(**p.model_dump()) for p in spec.pushes]
+
+    def schedule(self, seed: int) -> ForceSchedule:
+        return ForceSchedule(self.pushes, seed)
+
+
+def _one_line(exc: ValidationError) -> str:
+    err = exc.errors()[0]
+    loc = ".".join(str(x) for x in err["loc"]) or "(root)"
+    more = f" (+{len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
+    return f"{loc}: {err['msg']}{more}"
+
+
+def resolve_path(ref: str | dict[str, Any], base_dir: FsPath | None) -> Path:
+    """A path reference in a scenario: built-in name, file (relative to the scenario) or spec."""
+    try:
+        if isinstance(ref, dict):
+            return path_from_spec(ref)
+        if ref in BUILTIN_PATHS:
+            return BUILTIN_PATHS[ref]()
+        file = FsPath(ref)
+        if not file.is_absolute() and base_dir is not None:
+            file = base_dir / file
+        if not file.exists():
+            raise ScenarioError(
+                f"path: {ref!r} is neither a built-in path ({', '.join(BUILTIN_PATHS)}) "
+                "nor an existing file"
+            )
+        return load_path(file)
+    except PathFileError as exc:
+        raise ScenarioError(f"path: {exc}") from exc
+
+
+def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> Scenario:
+    if isinstance(text, bytes):
+        if len(text) > MAX_BYTES:
+            raise ScenarioError(f"{source}: file too large (> {MAX_BYTES} bytes)")
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            msg = f"{source}: not UTF-8 text ({exc.reason} at byte {exc.start})"
+            raise ScenarioError(msg) from None
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise ScenarioError(
+            f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
+        ) from None
+    except ValueError as exc:
+        raise ScenarioError(f"{source}: {exc}") from None
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{source}: top level must be a JSON object")
+    if data.get("format") != FORMAT:
+        raise ScenarioError(f"format: must be {FORMAT!r} (got {data.get('format')!r})")
+    try:
+        spec = ScenarioModel.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(_one_line(exc)) from None
+    return Scenario(spec, resolve_path(spec.path, base_dir), source)
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"non-finite number {name} is not allowed")
+
+
+BUILTIN_SCENARIOS = ("linear", "helix-fm", "helix-fam", "helix-cvf")
+
+
+def builtin_scenario_text(name: str) -> str:
+    return resources.files("app.scenarios").joinpath(f"{name}.json").read_text("utf-8")
+
+
+def load_scenario(ref: str) -> Scenario:
+    """A built-in scenario name or a scenario file path."""
+    if ref in BUILTIN_SCENARIOS:
+        return parse_scenario(builtin_scenario_text(ref), f"builtin:{ref}")
+    file = FsPath(ref)
+    if not file.is_file():
+        raise ScenarioError(
+            f"scenario {ref!r}: not a built-in ({', '.join(BUILTIN_SCENARIOS)}) nor a file"
+        )
+    try:
+        raw = file.read_bytes()
+    except OSError as exc:
+        raise ScenarioError(f"{ref}: cannot read ({exc.strerror})") from None
+    return parse_scenario(raw, str(file), file.parent)

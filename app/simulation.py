@@ -1,0 +1,143 @@
+"""One simulated cell: plant, scripted/interactive human, dual-loop controller, log.
+
+:meth:`Simulation.tick` advances 1 ms: the human's force goes onto the tool body, the
+controller reads encoders and the F/T sensor and commands torques, MuJoCo steps, the tick is
+logged. Used headless by ``guidesim run``/``bench`` and by the web server's thread.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.forces import ForceSchedule
+from app.plant import Plant
+from app.realism import Realism
+from app.recorder import INDEX, Recorder
+from assets import MODEL_XML, TOOL_BODY
+from controllers import ControllerParams, DualLoopController, NominalModel
+from controllers.ik import solve_ik
+from paths import Path
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Everything that defines a run (besides the force schedule)."""
+
+    params: ControllerParams = field(default_factory=ControllerParams)
+    realism: Realism = field(default_factory=Realism)
+    inner: str = "smc"
+    seed: int = 0
+
+
+def build_nominal_model(realism: Realism) -> NominalModel:
+    """The controller's model: the MJCF with each link's mass/inertia off by ±mass_error,
+    viscous friction off by the same factor, Coulomb friction partly unmodelled."""
+    scale = realism.link_scale()
+    model = NominalModel(MODEL_XML, link_scale=scale)
+    model.viscous = np.asarray(model.model.damping, dtype=float) * scale
+    if realism.coulomb_friction:
+        known = 1.0 - realism.friction_unmodelled
+        model.coulomb = np.asarray(model.model.friction, dtype=float) * known
+    return model
+
+
+def tool_down_orientation(plant: Plant) -> np.ndarray:
+    """TCP orientation (3, 3) of the ``home`` keyframe: the tool pointing straight down."""
+    return plant.data.site_xmat[plant.tcp_id].reshape(3, 3).copy()
+
+
+class Simulation:
+    """A run of the cell; ``tick`` is the 1 kHz step."""
+
+    def __init__(
+        self,
+        path: Path,
+        config: SimConfig | None = None,
+        schedule: ForceSchedule | None = None,
+        *,
+        record: bool = True,
+        capacity: int = Recorder.BLOCK,
+    ) -> None:
+        self.config = config or SimConfig()
+        realism = self.config.realism
+        self.plant = Plant(realism)
+        self.dt = self.plant.dt
+        self.model = build_nominal_model(realism)
+        self.R_hold = tool_down_orientation(self.plant)
+        self.schedule = schedule or ForceSchedule([])
+        self.recorder = Recorder(capacity) if record else None
+        self.extra_push = np.zeros(3)  # interactive pushes (web UI), world frame [N]
+        self.tool_mass, _ = self.model.payload([TOOL_BODY])
+        self.start(path)
+
+    def start(self, path: Path, s0: float = 0.0) -> None:
+        """Place the robot at rest at r_p(s0) with the tool down, and restart the controller."""
+        self.path = path
+        q0 = solve_ik(self.model, path.position(s0), self.R_hold, self.plant.home)
+        self.plant.reset(q0, seed=self.config.seed)
+        self.controller = DualLoopController(
+            self.model,
+            path,
+            self.plant.read_encoders(),
+            params=self.config.params,
+            inner=self.config.inner,
+            dt=self.dt,
+            tool_mass=self.tool_mass,
+            torque_limit=self.plant.torque_limit,
+            s0=s0,
+        )
+        self.time = 0.0
+        self.ticks = 0
+        if self.recorder is not None:
+            self.recorder.n = 0
+
+    def tick(self) -> None:
+        ctrl = self.controller
+        plant = self.plant
+        push = self.schedule.force(self.time, ctrl.outer.R_tnb)
+        if self.extra_push.any():
+            push = push + self.extra_push
+        plant.set_push(push)
+        tau = ctrl.step(plant.read_encoders(), plant.read_ft())
+        plant.step(tau)
+        self.time += self.dt
+        self.ticks += 1
+        if self.recorder is not None:
+            self._log(push)
+
+    def _log(self, push: np.ndarray) -> None:
+        assert self.recorder is not None
+        ctrl = self.controller
+        outer = ctrl.outer
+        row = self.recorder.next_row()
+        row[0] = self.time
+        row[1] = outer.s
+        row[2:5] = self.plant.tcp_true
+        row[5:8] = outer.r_d
+        row[8:14] = self.plant.q_true
+        row[14:20] = ctrl.reference.target.q
+        f = ctrl.conditioner.f_ext
+        row[20:23] = f
+        row[23:26] = f @ outer.R_tnb
+        row[26] = outer.v
+        row[27] = outer.c
+        row[28] = int(outer.mode)
+        row[29:35] = ctrl.tau
+        row[35:38] = push
+        row[38] = ctrl.gain_fwd if outer.v >= 0 else ctrl.gain_bwd
+
+    def run(self, duration_s: float, progress=None) -> None:  # type: ignore[no-untyped-def]
+        """Tick for ``duration_s``; check the plant's health every 100 ticks."""
+        n = round(duration_s / self.dt)
+        for i in range(n):
+            self.tick()
+            if i % 100 == 0:
+                self.plant.check()
+                if progress is not None:
+                    progress(i, n)
+        self.plant.check()
+
+
+assert INDEX["gain"] == 38 and INDEX["tau1"] == 29

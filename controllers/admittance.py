@@ -1,0 +1,54 @@
+"""Adaptive first-order admittance, eqs. (15), (17), (18).
+
+    m v̇ + c v = f                          (15)  DC gain 1/c, time constant m/c
+    f̂ = min(|f| / f̄, 1)                    (17)
+    c = (c_min − c_max) f̂ + c_max          (18)  and m = c · (m/c), the ratio held fixed
+
+**Decision** (method.md leaves it open): the filter runs on the scalar speed along the path
+tangent, v = ṙ_d · t, so ṙ_d = v t(s) always lies on the path's tangent. The input force is
+saturated at f̄, so the commanded speed never exceeds the top speed f̄ / c_min whatever the push.
+"""
+
+from __future__ import annotations
+
+import math
+
+from controllers.params import AdmittanceParams
+
+
+class AdaptiveAdmittance:
+    """Scalar adaptive admittance; ``step`` advances by one control period."""
+
+    def __init__(self, params: AdmittanceParams | None = None) -> None:
+        self.params = params or AdmittanceParams()
+        self.v = 0.0  # commanded speed along the tangent [m/s]
+        self.c = self.params.c_max  # current damping [N s/m]
+
+    def set_params(self, params: AdmittanceParams) -> None:
+        """Change parameters; the speed state is kept, so the change is bumpless."""
+        self.params = params
+
+    def reset(self) -> None:
+        self.v = 0.0
+        self.c = self.params.c_max
+
+    def damping(self, f: float) -> float:
+        """c from eqs. (17)-(18) for a projected force magnitude |f| [N]."""
+        p = self.params
+        f_hat = min(abs(f) / p.f_bar, 1.0)
+        return (p.c_min - p.c_max) * f_hat + p.c_max
+
+    def step(self, f: float, dt: float, gain: float = 1.0) -> float:
+        """Advance with tangential force f [N]; return the new speed v [m/s].
+
+        ``gain`` in [0, 1] scales the DC gain (constraint awareness raises the damping by
+        1/gain); the time constant is unchanged.
+        """
+        p = self.params
+        f_sat = max(-p.f_bar, min(p.f_bar, f))
+        self.c = self.damping(f_sat)
+        v_target = gain * f_sat / self.c
+        # exact discretisation of the first-order lag v̇ = (v_target − v) / tau
+        alpha = 1.0 - math.exp(-dt / p.tau)
+        self.v += alpha * (v_target - self.v)
+        return self.v

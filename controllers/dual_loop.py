@@ -1,0 +1,173 @@
+"""The whole controller of Figure 2: conditioning → outer loop → eq. (16) → inner loop.
+
+Inputs per tick are what a real controller has: encoder angles and the raw F/T reading.
+Output is the joint torque command. Everything it knows about the robot comes from the
+:class:`NominalModel`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from controllers.baselines import ComputedTorque, FirstOrderSMC, PDGravity
+from controllers.conditioning import ForceConditioner
+from controllers.constraints import ConstraintMonitor
+from controllers.encoder import VelocityEstimator
+from controllers.errors import ControllerConfigError
+from controllers.inner_loop import InnerLoop
+from controllers.nominal_model import NominalModel
+from controllers.outer_loop import Mode, OuterLoop
+from controllers.params import ControllerParams
+from controllers.reference import JointReference
+from controllers.smc import ModifiedSMC
+from paths import Path
+
+INNER_LOOPS = ("smc", "computed-torque", "pd-gravity", "fosmc", "fosmc-bl")
+
+
+def make_inner_loop(name: str, params: ControllerParams, model: NominalModel, q0: np.ndarray):
+    """Build the inner loop called ``name`` (one of :data:`INNER_LOOPS`)."""
+    if name == "smc":
+        return ModifiedSMC(params.smc)
+    if name == "computed-torque":
+        return ComputedTorque(params.pd)
+    if name == "pd-gravity":
+        model.update(q0, np.zeros(6))
+        pd = PDGravity(params.pd, inertia_diag=np.diag(model.M).copy())
+        pd.gravity_fn = model.gravity
+        return pd
+    if name == "fosmc":
+        return FirstOrderSMC(replace(params.fosmc, phi=0.0))
+    if name == "fosmc-bl":
+        phi = params.fosmc.phi if params.fosmc.phi > 0 else 0.05
+        return FirstOrderSMC(replace(params.fosmc, phi=phi))
+    raise ControllerConfigError(f"inner: unknown controller {name!r} (choose {INNER_LOOPS})")
+
+
+class DualLoopController:
+    """Compliant path tracking; ``step`` once per control period."""
+
+    def __init__(
+        self,
+        model: NominalModel,
+        path: Path,
+        q0: np.ndarray,
+        *,
+        params: ControllerParams | None = None,
+        inner: str = "smc",
+        dt: float = 0.001,
+        tool_mass: float,
+        torque_limit: np.ndarray,
+        s0: float = 0.0,
+    ) -> None:
+        """Args:
+        model: nominal model (with its mismatch).
+        path: the path to follow; the robot is assumed to start at r_p(s0).
+        q0: (6,) first encoder reading [rad].
+        tool_mass: nominal mass after the F/T sensor [kg].
+        torque_limit: (6,) drive torque limits [N m].
+        """
+        self.params = params or ControllerParams()
+        self.model = model
+        self.dt = float(dt)
+        self.torque_limit = np.asarray(torque_limit, dtype=float)
+        q0 = np.asarray(q0, dtype=float)
+        self.vel = VelocityEstimator(dt)
+        self.vel.reset(q0)
+        model.update(q0, np.zeros(6))
+        self.conditioner = ForceConditioner(tool_mass, dt, self.params.conditioning)
+        self.outer = OuterLoop(path, self.params.admittance, s0)
+        self.reference = JointReference(q0, model.R_base_tcp.copy(), self.params.reference)
+        self.inner_name = inner
+        self.inner: InnerLoop = make_inner_loop(inner, self.params, model, q0)
+        self.inner.reset(q0, np.zeros(6), self.reference.target)
+        reach = self._reach_max(model)
+        self.constraints = ConstraintMonitor(
+            model.q_lower, model.q_upper, reach, self.params.constraints
+        )
+        self.gain_fwd = 1.0
+        self.gain_bwd = 1.0
+        self.tick = 0
+        self.tau = np.zeros(6)
+        self._dr_d_prev = np.zeros(3)
+        self.a_tool = np.zeros(3)
+
+    @staticmethod
+    def _reach_max(model: NominalModel) -> float:
+        """Shoulder (joint 2) → wrist centre (joint 5) distance at full extension [m]."""
+        data = model.model.createData()
+        import pinocchio as pin
+
+        pin.forwardKinematics(model.model, data, pin.neutral(model.model))
+        p2, p3, p5 = (data.oMi[i].translation for i in (2, 3, 5))
+        return float(np.linalg.norm(p3 - p2) + np.linalg.norm(p5 - p3))
+
+    # -- live changes ----------------------------------------------------------------------
+    def set_params(self, params: ControllerParams) -> None:
+        """Apply new parameters from the next tick on; integrator states are kept."""
+        self.params = params
+        self.outer.set_params(params.admittance)
+        self.reference.set_params(params.reference)
+        self.constraints.set_params(params.constraints)
+        self.conditioner.set_params(params.conditioning)
+        inner = self.inner
+        if isinstance(inner, ModifiedSMC):
+            inner.set_params(params.smc)
+        elif isinstance(inner, ComputedTorque | PDGravity):
+            inner.set_params(params.pd)
+        elif isinstance(inner, FirstOrderSMC):
+            phi = inner.params.phi
+            inner.set_params(replace(params.fosmc, phi=phi))
+
+    def set_inner(self, name: str, q: np.ndarray, dq: np.ndarray) -> None:
+        """Switch inner loop; the new one starts from the present state (SMC: on its surface)."""
+        inner = make_inner_loop(name, self.params, self.model, q)
+        inner.reset(q, dq, self.reference.target)
+        self.inner, self.inner_name = inner, name
+
+    def set_path(self, path: Path, q: np.ndarray, s0: float = 0.0) -> None:
+        """Follow a new path from the present pose (the caller has brought the TCP there)."""
+        self.outer.set_path(path, s0)
+        self.reference.reset(q)
+        self.inner.reset(q, self.vel.dq, self.reference.target)
+
+    # -- the tick ----------------------------------------------------------------------------
+    def step(self, q: np.ndarray, ft_reading: np.ndarray) -> np.ndarray:
+        """One control period: encoder angles q (6,) [rad], raw F/T force (3,) [N] → τ (6,)."""
+        dt = self.dt
+        dq = self.vel.step(q)
+        model = self.model.update(q, dq)
+        f_ext = self.conditioner.step(ft_reading, model.R_base_ft, self.a_tool)
+        outer = self.outer
+        if self.conditioner.tared:
+            if self.tick % self.params.constraints.every_n_ticks == 0:
+                data = model.data
+                self.gain_fwd, self.gain_bwd = self.constraints.gains(
+                    q,
+                    model.J,
+                    outer.R_tnb[:, 0],
+                    model.p_base_tcp,
+                    data.oMi[2].translation,
+                    data.oMi[5].translation,
+                    model.tcp_jacobian,
+                )
+            outer.step(f_ext, dt, self.gain_fwd, self.gain_bwd)
+        dr_d = outer.dr_d
+        self.a_tool = (dr_d - self._dr_d_prev) / dt
+        self._dr_d_prev = dr_d
+        target = self.reference.step(
+            model.J, model.p_base_tcp, model.R_base_tcp, outer.r_d, dr_d, dt
+        )
+        # Decision: eq. (1) carries J^T F_ext and the sensor measures F_ext, so the nominal
+        # nonlinear term includes the measured push; the SMC then only rejects its error.
+        h = model.h - model.J[:3].T @ f_ext
+        tau = self.inner.torque(q, dq, target, model.M, h, model.f, dt)
+        self.tau = np.clip(tau, -self.torque_limit, self.torque_limit)
+        self.tick += 1
+        return self.tau
+
+    @property
+    def mode(self) -> Mode:
+        return self.outer.mode

@@ -1,0 +1,83 @@
+"""Joint reference from the task-space reference, eq. (16).
+
+    q̇_d = J⁺(q) [ṙ_d + K (r_d − r)]                                        (16)
+
+**Decision** (method.md): the paper's experiments hold the tool orientation constant, so the
+default task is 6-D: rows 1-3 are eq. (16) for the TCP position, rows 4-6 the same law for the
+orientation, ω = K_rot log(R_d Rᵀ) with R_d the orientation held. ``orientation="free"`` uses
+the 3-D position task alone (minimum-norm joint rates; the wrist then drifts freely).
+J⁺ is a damped least-squares inverse Jᵀ(J Jᵀ + λ² I)⁻¹ with a tiny λ², which equals J⁻¹ away
+from singularities. q_d integrates q̇_d; q̈_d is its low-passed finite difference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from controllers.inner_loop import JointTarget
+from controllers.params import ReferenceParams
+
+
+class JointReference:
+    """Integrates eq. (16); holds q_d, q̇_d, q̈_d as a :class:`JointTarget`."""
+
+    def __init__(self, q0: np.ndarray, R_hold: np.ndarray, params: ReferenceParams | None = None):
+        self.params = params or ReferenceParams()
+        self.R_hold = np.array(R_hold, dtype=float)  # (3, 3) tool orientation held, base frame
+        self.target = JointTarget(np.array(q0, dtype=float), np.zeros(6), np.zeros(6))
+        self._dq_prev = np.zeros(6)
+        self._eye6 = np.eye(6)
+        self._eye3 = np.eye(3)
+        self.e_pos = np.zeros(3)  # r_d − r [m]
+        self.e_rot = np.zeros(3)  # log(R_d Rᵀ) [rad]
+
+    def set_params(self, params: ReferenceParams) -> None:
+        self.params = params
+
+    def reset(self, q0: np.ndarray, R_hold: np.ndarray | None = None) -> None:
+        if R_hold is not None:
+            self.R_hold = np.array(R_hold, dtype=float)
+        self.target = JointTarget(np.array(q0, dtype=float), np.zeros(6), np.zeros(6))
+        self._dq_prev = np.zeros(6)
+
+    def step(
+        self,
+        J: np.ndarray,
+        p_tcp: np.ndarray,
+        R_tcp: np.ndarray,
+        r_d: np.ndarray,
+        dr_d: np.ndarray,
+        dt: float,
+    ) -> JointTarget:
+        """Advance q_d by one tick.
+
+        Args:
+            J: (6, 6) TCP Jacobian at the measured q (world-aligned; rows linear, angular).
+            p_tcp, R_tcp: measured TCP position (3,) [m] and orientation (3, 3), base frame.
+            r_d, dr_d: desired TCP position (3,) [m] and velocity (3,) [m/s].
+        """
+        p = self.params
+        self.e_pos = r_d - p_tcp
+        v = dr_d + p.k_pos * self.e_pos  # (3,) [m/s]
+        lam2 = p.damping
+        if p.orientation == "fixed":
+            self.e_rot = pin.log3(self.R_hold @ R_tcp.T)
+            twist = np.concatenate([v, p.k_rot * self.e_rot])  # (6,)
+            JJt = J @ J.T
+            JJt += lam2 * self._eye6
+            dq = J.T @ np.linalg.solve(JJt, twist)
+        else:
+            Jp = J[:3]
+            JJt = Jp @ Jp.T
+            JJt += lam2 * self._eye3
+            dq = Jp.T @ np.linalg.solve(JJt, v)
+        tgt = self.target
+        alpha = 1.0 - math.exp(-2.0 * math.pi * p.accel_filter_hz * dt)
+        tgt.ddq = tgt.ddq + alpha * ((dq - self._dq_prev) / dt - tgt.ddq)
+        self._dq_prev = dq
+        tgt.q = tgt.q + dq * dt
+        tgt.dq = dq
+        return tgt

@@ -1,0 +1,192 @@
+"""Circular helix (paper eqs. 20–22) and the shared closed-form coil geometry.
+
+With axis a, in-plane basis (e1, e2) (see :func:`paths.frames.plane_basis`;
+for a = +z: e1 = +x, e2 = +y), φ(s) = φ0 + 2π n s:
+
+    r(s) = o + R (cos φ e1 + sin φ e2) + n b0 s a                      [m]
+
+which for φ0 = 0 and a = z is exactly x = o_x + R cos(2πns),
+y = o_y + R sin(2πns), z = o_z + n b0 s. Length L = n sqrt((2πR)² + b0²).
+Frenet frame (closed form, curvature never vanishes):
+t = r'/L, n = -(cos φ e1 + sin φ e2) (horizontal, pointing to the axis),
+b = t x n; curvature κ = R / (R² + c²), c = b0 / (2π).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ._validate import FloatArray, as_float, as_unit3, as_vec3
+from .base import Path, clamp_s, clamp_s_array, scalar_frame
+from .errors import PathError
+from .frames import plane_basis
+
+#: Upper bound on the number of turns (keeps tables / sampling bounded).
+MAX_TURNS = 1e4
+
+
+class _Coil(Path):
+    """Closed-form helix/circle geometry (rise 0 gives a circle)."""
+
+    def _setup(
+        self,
+        center: Any,
+        radius: Any,
+        turns: Any,
+        rise_per_turn: float,
+        start_angle: Any,
+        axis: Any,
+        axis_field: str,
+        name: str | None,
+    ) -> None:
+        self.center = as_vec3(center, "center")  # (3,) [m]
+        self.radius = as_float(radius, "radius", gt=0.0)  # [m]
+        self.turns = as_float(turns, "turns", gt=0.0)  # [-]
+        if self.turns > MAX_TURNS:
+            raise _too_many_turns(self.turns)
+        self.start_angle = as_float(start_angle, "start_angle")  # [rad]
+        self._axis_in = as_vec3(axis, axis_field)
+        a = as_unit3(axis, axis_field)
+        e1, e2 = plane_basis(a)
+        self.name = self.kind if name is None else str(name)
+        omega = 2.0 * math.pi * self.turns  # dφ/ds [rad]
+        rise = self.turns * rise_per_turn  # total rise along a [m]
+        self._L = math.hypot(self.radius * omega, rise)
+        self._omega, self._rise = omega, rise
+        self._a, self._e1, self._e2 = a, e1, e2
+        self._alpha = self.radius * omega / self._L  # t = α(-sinφ e1 + cosφ e2) + β a
+        self._beta = rise / self._L
+        self._kappa = self.radius * omega * omega / (self._L * self._L)
+        self._ox, self._oy, self._oz = (float(v) for v in self.center)
+        self._ax, self._ay, self._az = (float(v) for v in a)
+        self._e1x, self._e1y, self._e1z = (float(v) for v in e1)
+        self._e2x, self._e2y, self._e2z = (float(v) for v in e2)
+
+    @property
+    def length(self) -> float:
+        return self._L
+
+    def _phi(self, s: float) -> tuple[float, float]:
+        phi = self.start_angle + self._omega * s
+        return math.cos(phi), math.sin(phi)
+
+    def position(self, s: float) -> FloatArray:
+        s = clamp_s(s)
+        c, si = self._phi(s)
+        R, h = self.radius, self._rise * s
+        return np.array(
+            (
+                self._ox + R * (c * self._e1x + si * self._e2x) + h * self._ax,
+                self._oy + R * (c * self._e1y + si * self._e2y) + h * self._ay,
+                self._oz + R * (c * self._e1z + si * self._e2z) + h * self._az,
+            )
+        )
+
+    def tangent(self, s: float) -> FloatArray:
+        s = clamp_s(s)
+        c, si = self._phi(s)
+        al, be = self._alpha, self._beta
+        return np.array(
+            (
+                al * (c * self._e2x - si * self._e1x) + be * self._ax,
+                al * (c * self._e2y - si * self._e1y) + be * self._ay,
+                al * (c * self._e2z - si * self._e1z) + be * self._az,
+            )
+        )
+
+    def frame_at(self, s: float) -> tuple[FloatArray, FloatArray]:
+        s = clamp_s(s)
+        phi = self.start_angle + self._omega * s
+        c, si = math.cos(phi), math.sin(phi)
+        R, h, al, be = self.radius, self._rise * s, self._alpha, self._beta
+        e1x, e1y, e1z = self._e1x, self._e1y, self._e1z
+        e2x, e2y, e2z = self._e2x, self._e2y, self._e2z
+        ax, ay, az = self._ax, self._ay, self._az
+        ux, uy, uz = c * e1x + si * e2x, c * e1y + si * e2y, c * e1z + si * e2z
+        return scalar_frame(
+            self._ox + R * ux + h * ax,
+            self._oy + R * uy + h * ay,
+            self._oz + R * uz + h * az,
+            (
+                al * (c * e2x - si * e1x) + be * ax,
+                al * (c * e2y - si * e1y) + be * ay,
+                al * (c * e2z - si * e1z) + be * az,
+            ),
+            (-ux, -uy, -uz),
+        )
+
+    def curvature(self, s: float) -> float:
+        clamp_s(s)
+        return self._kappa
+
+    def _derivatives(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        phi = self.start_angle + self._omega * s
+        c, si = np.cos(phi)[:, None], np.sin(phi)[:, None]
+        u = c * self._e1 + si * self._e2  # (N, 3) radial unit vector
+        v = c * self._e2 - si * self._e1  # (N, 3) dφ-direction
+        r = self.center + self.radius * u + (self._rise * s)[:, None] * self._a
+        r1 = (self.radius * self._omega) * v + self._rise * self._a
+        r2 = (-self.radius * self._omega**2) * u
+        return r, r1, r2
+
+    def positions(self, s: Any) -> FloatArray:
+        s = clamp_s_array(s)
+        phi = self.start_angle + self._omega * s
+        u = np.cos(phi)[:, None] * self._e1 + np.sin(phi)[:, None] * self._e2
+        return self.center + self.radius * u + (self._rise * s)[:, None] * self._a
+
+    def frames(self, s: Any) -> FloatArray:
+        s = clamp_s_array(s)
+        _, r1, r2 = self._derivatives(s)
+        t = r1 / self._L
+        n = r2 / (self.radius * self._omega**2)
+        b = np.cross(t, n)
+        return np.stack((t, n, b), axis=-1)
+
+    def _coarse_s(self) -> FloatArray:
+        return np.linspace(0.0, 1.0, int(min(max(64 * self.turns, 64), 8192)) + 1)
+
+
+def _too_many_turns(turns: float) -> PathError:
+    return PathError("turns", f"must be <= {MAX_TURNS:g} (got {turns!r})")
+
+
+class Helix(_Coil):
+    """Circular helix of ``radius`` [m] around ``axis`` through ``center`` [m]
+    (the start height), ``turns`` n > 0 turns, ``rise_per_turn`` b0 [m] along
+    the axis per turn (any sign, 0 gives a circle), ``start_angle`` φ0 [rad]."""
+
+    kind = "helix"
+
+    def __init__(
+        self,
+        center: Any,
+        radius: float,
+        turns: float,
+        rise_per_turn: float,
+        start_angle: float = 0.0,
+        axis: Any = (0.0, 0.0, 1.0),
+        *,
+        name: str | None = None,
+    ) -> None:
+        self.rise_per_turn = as_float(rise_per_turn, "rise_per_turn")  # [m]
+        self._setup(center, radius, turns, self.rise_per_turn, start_angle, axis, "axis", name)
+        self._freeze()
+
+    def _params(self) -> dict[str, Any]:
+        return {
+            "center": self.center.tolist(),
+            "radius": self.radius,
+            "turns": self.turns,
+            "rise_per_turn": self.rise_per_turn,
+            "start_angle": self.start_angle,
+            "axis": self._axis_in.tolist(),
+        }
+
+    @property
+    def axis(self) -> FloatArray:
+        """(3,) unit axis."""
+        return self._a
