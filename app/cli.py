@@ -120,6 +120,10 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate-path", help="check a path file and its reachability")
     v.add_argument("file")
     v.set_defaults(func=cmd_validate_path)
+
+    from app.web.cli import register as _register_web
+
+    _register_web(sub)
     return p
 
 

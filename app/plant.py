@@ -9,9 +9,27 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+from numba import njit
 
 from app.realism import Realism
 from assets import FT_FORCE_SENSOR, SCENE_XML, TCP_SITE, TOOL_BODY
+
+
+@njit(cache=True)
+def _push_at_tcp(xfrc, p_tcp, p_com, f):  # pragma: no cover - compiled
+    """xfrc (6,) = [f; (p_tcp − p_com) × f]: force f at the TCP as a wrench at the CoM."""
+    lx, ly, lz = p_tcp[0] - p_com[0], p_tcp[1] - p_com[1], p_tcp[2] - p_com[2]
+    xfrc[0], xfrc[1], xfrc[2] = f[0], f[1], f[2]
+    xfrc[3] = ly * f[2] - lz * f[1]
+    xfrc[4] = lz * f[0] - lx * f[2]
+    xfrc[5] = lx * f[1] - ly * f[0]
+
+
+@njit(cache=True)
+def _quantise(qpos, res, out):  # pragma: no cover - compiled
+    """out (6,) = qpos[:6] rounded to whole encoder counts of ``res`` [rad]."""
+    for i in range(out.shape[0]):
+        out[i] = round(qpos[i] / res) * res
 
 
 class PlantDivergedError(RuntimeError):
@@ -58,8 +76,9 @@ class Plant:
     # -- what the controller sees --------------------------------------------------------
     def read_encoders(self) -> np.ndarray:
         """Joint angles (6,) quantised to the encoder resolution [rad]."""
-        res = self._res
-        return np.round(self.data.qpos[:6] / res) * res
+        out = np.empty(6)
+        _quantise(self.data.qpos, self._res, out)
+        return out
 
     def read_ft(self) -> np.ndarray:
         """Raw F/T force (3,), sensor frame [N]: true reading + bias + white noise."""
@@ -79,11 +98,9 @@ class Plant:
     def step(self, tau: np.ndarray) -> None:
         """Apply joint torques τ (6,) [N m] (saturated by the drives) for one period."""
         d = self.data
-        f = self.push
-        lever = d.site_xpos[self.tcp_id] - d.xipos[self.tool_id]  # CoM → TCP [m]
-        xfrc = d.xfrc_applied[self.tool_id]
-        xfrc[:3] = f
-        xfrc[3:] = np.cross(lever, f)
+        _push_at_tcp(
+            d.xfrc_applied[self.tool_id], d.site_xpos[self.tcp_id], d.xipos[self.tool_id], self.push
+        )
         d.ctrl[:6] = tau
         mujoco.mj_step(self.model, d)
         self.time += self.dt

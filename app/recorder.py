@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path as FsPath
 
 import numpy as np
+from numba import njit
 
 COLUMNS: tuple[str, ...] = (
     "t",  # time [s]
@@ -33,6 +34,29 @@ COLUMNS: tuple[str, ...] = (
     "gain",  # constraint-awareness factor on the admittance gain [-]
 )
 INDEX = {name: i for i, name in enumerate(COLUMNS)}
+
+
+@njit(cache=True)
+def fill_row(
+    row, t, s, tcp, r_d, q, q_d, f, R_tnb, v, c, mode, tau, push, gain
+):  # pragma: no cover
+    """Write one tick into ``row`` in the order of :data:`COLUMNS`."""
+    row[0] = t
+    row[1] = s
+    for i in range(3):
+        row[2 + i] = tcp[i]
+        row[5 + i] = r_d[i]
+        row[20 + i] = f[i]
+        row[23 + i] = f[0] * R_tnb[0, i] + f[1] * R_tnb[1, i] + f[2] * R_tnb[2, i]
+        row[35 + i] = push[i]
+    for i in range(6):
+        row[8 + i] = q[i]
+        row[14 + i] = q_d[i]
+        row[29 + i] = tau[i]
+    row[26] = v
+    row[27] = c
+    row[28] = mode
+    row[38] = gain
 
 
 class Recorder:

@@ -14,7 +14,7 @@ import numpy as np
 from app.forces import ForceSchedule
 from app.plant import Plant
 from app.realism import Realism
-from app.recorder import INDEX, Recorder
+from app.recorder import INDEX, Recorder, fill_row
 from assets import MODEL_XML, TOOL_BODY
 from controllers import ControllerParams, DualLoopController, NominalModel
 from controllers.ik import solve_ik
@@ -111,22 +111,24 @@ class Simulation:
         assert self.recorder is not None
         ctrl = self.controller
         outer = ctrl.outer
-        row = self.recorder.next_row()
-        row[0] = self.time
-        row[1] = outer.s
-        row[2:5] = self.plant.tcp_true
-        row[5:8] = outer.r_d
-        row[8:14] = self.plant.q_true
-        row[14:20] = ctrl.reference.target.q
-        f = ctrl.conditioner.f_ext
-        row[20:23] = f
-        row[23:26] = f @ outer.R_tnb
-        row[26] = outer.v
-        row[27] = outer.c
-        row[28] = int(outer.mode)
-        row[29:35] = ctrl.tau
-        row[35:38] = push
-        row[38] = ctrl.gain_fwd if outer.v >= 0 else ctrl.gain_bwd
+        v = outer.v
+        fill_row(
+            self.recorder.next_row(),
+            self.time,
+            outer.s,
+            self.plant.tcp_true,
+            outer.r_d,
+            self.plant.q_true,
+            ctrl.reference.target.q,
+            ctrl.conditioner.f_ext,
+            outer.R_tnb,
+            v,
+            outer.c,
+            int(outer.mode),
+            ctrl.tau,
+            push,
+            ctrl.gain_fwd if v >= 0 else ctrl.gain_bwd,
+        )
 
     def run(self, duration_s: float, progress=None) -> None:  # type: ignore[no-untyped-def]
         """Tick for ``duration_s``; check the plant's health every 100 ticks."""

@@ -23,6 +23,8 @@ class AdaptiveAdmittance:
         self.params = params or AdmittanceParams()
         self.v = 0.0  # commanded speed along the tangent [m/s]
         self.c = self.params.c_max  # current damping [N s/m]
+        self._alpha_key = (0.0, 0.0)
+        self._alpha = 0.0
 
     def set_params(self, params: AdmittanceParams) -> None:
         """Change parameters; the speed state is kept, so the change is bumpless."""
@@ -49,6 +51,8 @@ class AdaptiveAdmittance:
         self.c = self.damping(f_sat)
         v_target = gain * f_sat / self.c
         # exact discretisation of the first-order lag v̇ = (v_target − v) / tau
-        alpha = 1.0 - math.exp(-dt / p.tau)
-        self.v += alpha * (v_target - self.v)
+        if (dt, p.tau) != self._alpha_key:
+            self._alpha_key = (dt, p.tau)
+            self._alpha = 1.0 - math.exp(-dt / p.tau)
+        self.v += self._alpha * (v_target - self.v)
         return self.v

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from controllers.kernels import biquad_step, condition_force
 from controllers.params import ConditioningParams
 
 GRAVITY = np.array([0.0, 0.0, -9.81])  # [m/s^2], base frame
@@ -41,6 +42,8 @@ class Biquad:
         self.a2 = (1.0 - k / q + k * k) * norm
         self.z1 = np.zeros(n)
         self.z2 = np.zeros(n)
+        self.b = np.array([self.b0, self.b1, self.b2])
+        self.a = np.array([self.a1, self.a2])
 
     def reset(self, value: np.ndarray | None = None) -> None:
         """Set the state so that a constant input ``value`` gives a constant output."""
@@ -53,9 +56,18 @@ class Biquad:
             self.z1[:] = x * (self.b1 - self.a1) + self.z2
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        y = self.b0 * x + self.z1
-        self.z1 = self.b1 * x - self.a1 * y + self.z2
-        self.z2 = self.b2 * x - self.a2 * y
+        y = np.empty_like(self.z1)
+        biquad_step(
+            np.asarray(x, dtype=float),
+            self.b0,
+            self.b1,
+            self.b2,
+            self.a1,
+            self.a2,
+            self.z1,
+            self.z2,
+            y,
+        )
         return y
 
 
@@ -118,6 +130,10 @@ class ForceConditioner:
             if self.tared:
                 self.bias = self._tare_sum / self._tare_n
             return self.f_ext
-        raw = load_base - R_base_ft @ (reading - self.bias)
-        self.f_ext = self.filter(raw)
-        return self.f_ext
+        flt = self.filter
+        out = np.empty(3)
+        condition_force(
+            reading, self.bias, R_base_ft, self.tool_mass, a_tool, flt.b, flt.a, flt.z1, flt.z2, out
+        )
+        self.f_ext = out
+        return out

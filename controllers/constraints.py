@@ -15,6 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from controllers.kernels import dls_rates, sigma_min
 from controllers.params import ConstraintParams
 
 
@@ -50,6 +51,8 @@ class ConstraintMonitor:
         self.reach_max = float(reach_max)
         self.params = params or ConstraintParams()
         self.reason = ""
+        self._twist = np.zeros(6)
+        self._dq_dir = np.zeros(6)
 
     def set_params(self, params: ConstraintParams) -> None:
         self.params = params
@@ -108,21 +111,19 @@ class ConstraintMonitor:
             jacobian: q → (6, 6) Jacobian, evaluated a small step ahead for the singularity
                 trend.
         """
-        sv_now = float(np.linalg.svd(J, compute_uv=False)[-1])
+        sv_now = float(sigma_min(J))
+        self._twist[:3] = tangent
+        dq_fwd = self._dq_dir
+        dls_rates(J, self._twist, 1e-9, 6, dq_fwd)  # joint rates per unit speed along +t
+        norm = float(np.sqrt(dq_fwd @ dq_fwd))
+        # σ_min a small step (0.01 rad) ahead along +t; to first order −t sees the opposite trend
+        sv_fwd = float(sigma_min(jacobian(q + (0.01 / max(norm, 1e-9)) * dq_fwd)))
         out = []
         reasons = []
         for sign in (1.0, -1.0):
             d = sign * tangent
-            twist = np.concatenate([d, np.zeros(3)])
-            try:
-                dq_dir = np.linalg.solve(J, twist)
-            except np.linalg.LinAlgError:
-                out.append(0.0)
-                reasons.append("singular Jacobian")
-                continue
-            kj, joint = self.joint_factor(q, dq_dir)
-            step = 0.01 * dq_dir / max(float(np.linalg.norm(dq_dir)), 1e-9)  # 0.01 rad
-            sv_next = float(np.linalg.svd(jacobian(q + step), compute_uv=False)[-1])
+            kj, joint = self.joint_factor(q, sign * dq_fwd)
+            sv_next = sv_fwd if sign > 0 else 2.0 * sv_now - sv_fwd
             ks = self.singular_factor(sv_now, sv_next)
             kr = self.reach_factor(p_shoulder, p_wrist, d)
             kf = self.floor_factor(float(p_tcp[2]), float(d[2]))

@@ -17,6 +17,7 @@ from controllers.constraints import ConstraintMonitor
 from controllers.encoder import VelocityEstimator
 from controllers.errors import ControllerConfigError
 from controllers.inner_loop import InnerLoop
+from controllers.kernels import clip_symmetric, minus_jt_force
 from controllers.nominal_model import NominalModel
 from controllers.outer_loop import Mode, OuterLoop
 from controllers.params import ControllerParams
@@ -92,6 +93,7 @@ class DualLoopController:
         self.tick = 0
         self.tau = np.zeros(6)
         self._dr_d_prev = np.zeros(3)
+        self._h = np.zeros(6)
         self.a_tool = np.zeros(3)
 
     @staticmethod
@@ -162,9 +164,11 @@ class DualLoopController:
         )
         # Decision: eq. (1) carries J^T F_ext and the sensor measures F_ext, so the nominal
         # nonlinear term includes the measured push; the SMC then only rejects its error.
-        h = model.h - model.J[:3].T @ f_ext
+        h = self._h
+        minus_jt_force(model.h, model.J, f_ext, h)
         tau = self.inner.torque(q, dq, target, model.M, h, model.f, dt)
-        self.tau = np.clip(tau, -self.torque_limit, self.torque_limit)
+        clip_symmetric(tau, self.torque_limit)
+        self.tau = tau
         self.tick += 1
         return self.tau
 

@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from controllers.kernels import velocity_step
+
 
 class VelocityEstimator:
     """q [rad] each tick → q̇ estimate [rad/s], (6,)."""
@@ -32,7 +34,5 @@ class VelocityEstimator:
         if self.q_prev is None:
             self.reset(q)
             return self.dq
-        raw = (q - self.q_prev) / self.dt
-        self.q_prev = q.copy()
-        self.dq = self.dq + self.alpha * (raw - self.dq)
+        velocity_step(q, self.q_prev, self.dq, self.alpha, self.dt)
         return self.dq

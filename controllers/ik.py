@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from controllers.kernels import sigma_min
 from controllers.nominal_model import LWA, NominalModel
 
 
@@ -110,7 +111,7 @@ def check_path_reachable(
             q_start = q.copy()
         margin = np.minimum(q - model.q_lower, model.q_upper - q)
         margins[i] = float(np.degrees(margin.min()))
-        svs[i] = float(np.linalg.svd(model.tcp_jacobian(q), compute_uv=False)[-1])
+        svs[i] = float(sigma_min(model.tcp_jacobian(q)))
         if margins[i] < min_margin_deg:
             j = int(np.argmin(margin))
             reason, fail_i = (

@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from controllers.errors import ModelError
+from controllers.kernels import friction, symmetrize_upper
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -91,7 +92,7 @@ class NominalModel:
         self.p_base_tcp = np.zeros(3)
         self.R_base_tcp = np.eye(3)
         self.R_base_ft = np.eye(3)
-        self._iu = np.triu_indices(6, 1)
+        self._scratch = self.model.createData()
 
     def update(self, q: np.ndarray, dq: np.ndarray) -> NominalModel:
         """Evaluate dynamics and kinematics at joint angles q [rad] and rates dq [rad/s]."""
@@ -99,10 +100,10 @@ class NominalModel:
         pin.computeAllTerms(model, data, q, dq)
         pin.updateFramePlacements(model, data)
         M = data.M
-        M[self._iu[1], self._iu[0]] = M[self._iu]  # Pinocchio fills the upper triangle only
+        symmetrize_upper(M)  # Pinocchio fills the upper triangle only
         self.M = M
         self.h = data.nle
-        self.f = self.viscous * dq + self.coulomb * np.tanh(dq / self.coulomb_eps)
+        friction(self.viscous, self.coulomb, self.coulomb_eps, dq, self.f)
         self.J = pin.getFrameJacobian(model, data, self.tcp_id, LWA)
         tcp = data.oMf[self.tcp_id]
         self.p_base_tcp = tcp.translation
@@ -116,15 +117,14 @@ class NominalModel:
 
     def tcp_pose(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Forward kinematics only: (p_base_tcp (3,), R_base_tcp (3, 3)); does not touch M, h."""
-        data = pin.Data(self.model)
+        data = self._scratch
         pin.framesForwardKinematics(self.model, data, q)
         oMf = data.oMf[self.tcp_id]
         return oMf.translation.copy(), oMf.rotation.copy()
 
     def tcp_jacobian(self, q: np.ndarray) -> np.ndarray:
         """(6, 6) world-aligned TCP Jacobian at q, using a scratch data object."""
-        data = pin.Data(self.model)
-        return pin.computeFrameJacobian(self.model, data, q, self.tcp_id, LWA).copy()
+        return pin.computeFrameJacobian(self.model, self._scratch, q, self.tcp_id, LWA).copy()
 
     def payload(self, body_frames: Sequence[str]) -> tuple[float, np.ndarray]:
         """Mass [kg] and CoM (3,) in the F/T frame of the bodies mounted after the sensor.

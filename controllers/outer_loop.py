@@ -54,7 +54,7 @@ class OuterLoop:
         self.admittance.reset()
         self.mode = Mode.VIRTUAL
         self.f_t = 0.0  # tangential force fed to the admittance [N]
-        self.r_d, self.R_tnb = path.frame_at(self.s)  # (3,), (3, 3) columns t, n, b
+        self._set_frame(self.s)
         self.dr_d = np.zeros(3)
 
     @property
@@ -76,10 +76,10 @@ class OuterLoop:
         DC gain for motion along +t / −t.
         """
         p = self.params
-        t = self.R_tnb[:, 0]
-        fx, fy, fz = f_ext
+        tx, ty, tz = self._t
+        fx, fy, fz = f_ext.tolist()
         if math.sqrt(fx * fx + fy * fy + fz * fz) >= p.f_th:
-            f_t = fx * t[0] + fy * t[1] + fz * t[2]
+            f_t = fx * tx + fy * ty + fz * tz
             mode = Mode.HUMAN
         else:
             f_t = p.f_v
@@ -106,5 +106,9 @@ class OuterLoop:
         self.s = s
         self.mode = mode
         self.f_t = f_t
-        self.r_d, self.R_tnb = self.path.frame_at(s)
+        self._set_frame(s)
         self.dr_d = v * self.R_tnb[:, 0]
+
+    def _set_frame(self, s: float) -> None:
+        self.r_d, self.R_tnb = self.path.frame_at(s)  # (3,), (3, 3) columns t, n, b
+        self._t = self.R_tnb[:, 0].tolist()

@@ -15,9 +15,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 
 from controllers.inner_loop import JointTarget
+from controllers.kernels import reference_step
 from controllers.params import ReferenceParams
 
 
@@ -29,8 +29,9 @@ class JointReference:
         self.R_hold = np.array(R_hold, dtype=float)  # (3, 3) tool orientation held, base frame
         self.target = JointTarget(np.array(q0, dtype=float), np.zeros(6), np.zeros(6))
         self._dq_prev = np.zeros(6)
-        self._eye6 = np.eye(6)
-        self._eye3 = np.eye(3)
+        self._alpha = 0.0
+        self._alpha_dt = -1.0
+        self._alpha_params: ReferenceParams | None = None
         self.e_pos = np.zeros(3)  # r_d − r [m]
         self.e_rot = np.zeros(3)  # log(R_d Rᵀ) [rad]
 
@@ -41,7 +42,7 @@ class JointReference:
         if R_hold is not None:
             self.R_hold = np.array(R_hold, dtype=float)
         self.target = JointTarget(np.array(q0, dtype=float), np.zeros(6), np.zeros(6))
-        self._dq_prev = np.zeros(6)
+        self._dq_prev[:] = 0.0
 
     def step(
         self,
@@ -60,24 +61,28 @@ class JointReference:
             r_d, dr_d: desired TCP position (3,) [m] and velocity (3,) [m/s].
         """
         p = self.params
-        self.e_pos = r_d - p_tcp
-        v = dr_d + p.k_pos * self.e_pos  # (3,) [m/s]
-        lam2 = p.damping
-        if p.orientation == "fixed":
-            self.e_rot = pin.log3(self.R_hold @ R_tcp.T)
-            twist = np.concatenate([v, p.k_rot * self.e_rot])  # (6,)
-            JJt = J @ J.T
-            JJt += lam2 * self._eye6
-            dq = J.T @ np.linalg.solve(JJt, twist)
-        else:
-            Jp = J[:3]
-            JJt = Jp @ Jp.T
-            JJt += lam2 * self._eye3
-            dq = Jp.T @ np.linalg.solve(JJt, v)
         tgt = self.target
-        alpha = 1.0 - math.exp(-2.0 * math.pi * p.accel_filter_hz * dt)
-        tgt.ddq = tgt.ddq + alpha * ((dq - self._dq_prev) / dt - tgt.ddq)
-        self._dq_prev = dq
-        tgt.q = tgt.q + dq * dt
-        tgt.dq = dq
+        if dt != self._alpha_dt or p is not self._alpha_params:
+            self._alpha = 1.0 - math.exp(-2.0 * math.pi * p.accel_filter_hz * dt)
+            self._alpha_dt, self._alpha_params = dt, p
+        reference_step(
+            J,
+            p_tcp,
+            R_tcp,
+            r_d,
+            dr_d,
+            self.R_hold,
+            p.k_pos,
+            p.k_rot,
+            p.damping,
+            self._alpha,
+            dt,
+            p.orientation == "fixed",
+            tgt.q,
+            tgt.dq,
+            tgt.ddq,
+            self._dq_prev,
+            self.e_pos,
+            self.e_rot,
+        )
         return tgt

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.inner_loop import InnerLoop, JointTarget
+from controllers.kernels import smc_torque
 from controllers.params import SMCParams
 
 
@@ -44,7 +45,7 @@ class ModifiedSMC(InnerLoop):
         de = dq - target.dq
         self.u1 = np.zeros(6)
         self.eta = -de - self.c1 * e  # on the sliding surface from the start
-        self.sigma = de + self.c1 * e + self.eta
+        self.sigma = de + self.c1 * e + self.eta  # = 0
 
     def torque(
         self,
@@ -56,16 +57,26 @@ class ModifiedSMC(InnerLoop):
         f: np.ndarray,
         dt: float,
     ) -> np.ndarray:
-        e = q - target.q  # q̃ (6,)
-        de = dq - target.dq  # q̃̇ (6,)
-        c1de = self.c1 * de
-        sigma = de + self.c1 * e + self.eta  # (3)
-        a = target.ddq - c1de + self.lambda0 * self.u1  # (6,) [rad/s^2]
-        tau = h + f + M @ a  # (4)
+        # (3)-(7) in one compiled call; (5)-(6) by semi-implicit Euler (η first, then u1).
         p = self.params
-        rho = np.sign(sigma) * (p.dbar + p.kappa * float(np.sqrt(a @ a)))  # (7)
-        # (5)-(6), semi-implicit Euler: η first, then u1 with the new η.
-        self.eta = self.eta + dt * (-self.lambda0 * self.u1 - self.ks * sigma - rho)
-        self.u1 = self.u1 + dt * (-self.lambda1 * self.u1 + self.eta)
-        self.sigma = sigma
+        tau = np.empty(6)
+        smc_torque(
+            q - target.q,
+            dq - target.dq,
+            target.ddq,
+            M,
+            h,
+            f,
+            self.lambda0,
+            self.lambda1,
+            self.c1,
+            self.ks,
+            p.dbar,
+            p.kappa,
+            self.u1,
+            self.eta,
+            self.sigma,
+            dt,
+            tau,
+        )
         return tau

@@ -28,6 +28,7 @@ from .errors import PathError
 from .frames import RMFTable, initial_normal
 
 _ARC_NODE_STEP = math.pi / 60.0  # RMF table spacing on arcs [rad]
+_COARSE_ARC_STEP = math.pi / 16.0  # closest-point coarse sampling on arcs [rad]
 
 
 class Polyline(Path):
@@ -59,15 +60,8 @@ class Polyline(Path):
                 self._origin.tolist(), self._U.tolist(), self._W.tolist(), self._rad, strict=True
             )
         ]
-        nodes = [0.0]
-        for j, ln in enumerate(lengths):
-            m = 1 if pieces[j][3] == 0.0 else max(4, math.ceil(ln / pieces[j][3] / _ARC_NODE_STEP))
-            a = self._start_list[j]
-            nodes.extend(a + ln * (np.arange(1, m + 1) / m))
-        s_nodes = np.array(nodes) / self._L
-        s_nodes[-1] = 1.0
-        s_nodes = s_nodes[np.concatenate(([True], np.diff(s_nodes) > 1e-15))]
-        self._nodes = readonly(s_nodes)
+        s_nodes = self._node_table(lengths, _ARC_NODE_STEP, 4)
+        self._coarse = self._node_table(lengths, _COARSE_ARC_STEP, 2)
         x, r1, r2 = self._derivatives(s_nodes)
         t = r1 / np.linalg.norm(r1, axis=1)[:, None]
         self._rmf = RMFTable(s_nodes, x, t, initial_normal(t[0], r2[0], self._L))
@@ -143,7 +137,19 @@ class Polyline(Path):
         return np.stack((t, n, np.cross(t, n)), axis=-1)
 
     def _coarse_s(self) -> FloatArray:
-        return self._nodes
+        return self._coarse
+
+    def _node_table(self, lengths: FloatArray, arc_step: float, min_arc: int) -> FloatArray:
+        """(M,) increasing s nodes: piece ends plus arc subdivisions of
+        <= ``arc_step`` rad (at least ``min_arc`` per arc)."""
+        nodes = [0.0]
+        for j, ln in enumerate(lengths.tolist()):
+            r = float(self._rad[j])
+            m = 1 if r == 0.0 else max(min_arc, math.ceil(ln / r / arc_step))
+            nodes.extend((self._start_list[j] + ln * (np.arange(1, m + 1) / m)).tolist())
+        s_nodes = np.array(nodes) / self._L
+        s_nodes[-1] = 1.0
+        return readonly(s_nodes[np.concatenate(([True], np.diff(s_nodes) > 1e-15))])
 
     def _params(self) -> dict[str, Any]:
         return {"points": self.points.tolist(), "blend_radius": self.blend_radius}

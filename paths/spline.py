@@ -29,9 +29,12 @@ from .base import Path, clamp_s, clamp_s_array, scalar_frame
 from .frames import RMFTable, initial_normal
 
 _GL8_X, _GL8_W = np.polynomial.legendre.leggauss(8)
-_GL4_X, _GL4_W = np.polynomial.legendre.leggauss(4)
-_GL4 = list(zip(((_GL4_X + 1.0) / 2.0).tolist(), (_GL4_W / 2.0).tolist(), strict=True))
-_MAX_NODES = 1 << 17  # cap on the node-table size
+_GL8_U, _GL8_WU = (_GL8_X + 1.0) / 2.0, _GL8_W / 2.0  # nodes / weights on [0, 1]
+_GL8 = list(zip(_GL8_U.tolist(), _GL8_WU.tolist(), strict=True))
+_NEWTON_TOL = 1e-6  # stop when the Newton step < tol * sub-interval (error ~ tol² * h)
+_MAX_INV_ITERS = 60  # bisection fallback bound (never reached in practice)
+_MAX_NODES = 1 << 17  # cap on the initial node-table size
+_MAX_INTERVALS = 1 << 19  # cap on the adaptively refined table
 
 
 def natural_cubic_coefficients(pts: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -83,23 +86,32 @@ class Spline(Path):
         self._knots = readonly(knots)
         self._coef = readonly(coef)  # (n, 4, 3)
         self._coef_list = [tuple(tuple(c) for c in span) for span in coef.tolist()]
+        # ‖r_u‖² = q0 + q1 t + q2 t² + q3 t³ + q4 t⁴ per span (n, 5)
+        b, c, d = coef[:, 1], coef[:, 2], coef[:, 3]
+        dot = lambda x, y: np.einsum("ij,ij->i", x, y)  # noqa: E731
+        q = np.stack(
+            (
+                dot(b, b),
+                4 * dot(b, c),
+                4 * dot(c, c) + 6 * dot(b, d),
+                12 * dot(c, d),
+                9 * dot(d, d),
+            ),
+            axis=1,
+        )
+        self._q = readonly(q)
+        self._q_list: list[tuple[float, ...]] = [tuple(r) for r in q.tolist()]
         k_sub = max(4, min(16, _MAX_NODES // n_spans))
-        self._K = k_sub
         h = np.diff(knots)
-        # node table: span index, local t, u for every node (n*K + 1)
-        span = np.repeat(np.arange(n_spans), k_sub)
-        t_loc = np.tile(np.arange(k_sub) / k_sub, n_spans) * h[span]
-        span = np.append(span, n_spans - 1)
-        t_loc = np.append(t_loc, h[-1])
-        # end t of every sub-interval (span k ends exactly at h_k)
-        t_end = np.where(span[1:] == span[:-1], t_loc[1:], h[span[:-1]])  # (n*K,)
-        dt = t_end - t_loc[:-1]
-        # arc length of every sub-interval, 8-point Gauss–Legendre
-        tq = t_loc[:-1, None] + dt[:, None] * (_GL8_X + 1.0) / 2.0  # (n*K, 8)
-        speed = np.linalg.norm(self._ru(span[:-1, None], tq), axis=-1)  # (n*K, 8)
-        sub_len = (speed @ _GL8_W) * dt / 2.0
+        # sub-interval table (span, t0, t1, length), adaptively refined
+        span_i, t0_i, t1_i, sub_len, coarse_i = self._arc_table(h, k_sub)
+        span = np.append(span_i, n_spans - 1)  # node table: J + 1 nodes
+        t_loc = np.append(t0_i, h[-1])
+        t_end = t1_i
         sigma = np.concatenate(([0.0], np.cumsum(sub_len)))
         self._L = float(sigma[-1])
+        self._sigma = readonly(sigma)  # (n*K+1,) arc length at nodes [m]
+        self._sigma_list: list[float] = sigma.tolist()
         s_nodes = sigma / self._L
         s_nodes[-1] = 1.0
         self._s_nodes = readonly(s_nodes)  # (n*K+1,)
@@ -113,13 +125,11 @@ class Spline(Path):
         self._span_list: list[int] = span.tolist()
         self._t_end = readonly(t_end)
         self._t_end_list: list[float] = t_end.tolist()
-        self._knot_s = readonly(s_nodes[::k_sub].copy())
+        self._knot_s = readonly(np.append(s_nodes[:-1][t0_i == 0.0], 1.0))
         x, r1, r2 = self._derivatives(s_nodes)
         tan = r1 / np.linalg.norm(r1, axis=1)[:, None]
         self._rmf = RMFTable(s_nodes, x, tan, initial_normal(tan[0], r2[0], self._L))
-        step = max(1, k_sub // 4)
-        cs = s_nodes[::step]
-        self._coarse = readonly(cs if cs[-1] == 1.0 else np.append(cs, 1.0))
+        self._coarse = readonly(np.append(s_nodes[:-1][coarse_i], 1.0))
         self._freeze()
 
     @property
@@ -132,6 +142,49 @@ class Spline(Path):
         return self._knot_s
 
     # ------------------------------------------------------------ helpers
+    def _speed(self, k: Any, t: Any) -> FloatArray:
+        """‖dr/du‖ on spans k at local t (broadcast) from the quartic ‖r_u‖²."""
+        q = self._q[k]  # (..., 5)
+        t = np.asarray(t)
+        v = q[..., 0] + t * (q[..., 1] + t * (q[..., 2] + t * (q[..., 3] + t * q[..., 4])))
+        return np.sqrt(np.maximum(v, 0.0))
+
+    def _gl8(self, k: Any, t0: FloatArray, t1: FloatArray) -> FloatArray:
+        """∫_{t0}^{t1} ‖r_u‖ du on spans k (8-point Gauss–Legendre) [m]."""
+        tq = t0[:, None] + (t1 - t0)[:, None] * _GL8_U  # (J, 8)
+        speed = self._speed(np.asarray(k)[:, None], tq)
+        return (speed @ _GL8_WU) * (t1 - t0)
+
+    def _arc_table(self, h: FloatArray, k_sub: int) -> tuple[Any, ...]:
+        """Sub-intervals (span (J,), t0 (J,), t1 (J,), length (J,) [m],
+        coarse flag (J,)) sorted along the curve: k_sub uniform intervals per
+        span, bisected while GL8 on the interval and on its halves differ by
+        more than 1e-13 relative (sharp bends), up to _MAX_INTERVALS."""
+        n = h.size
+        span = np.repeat(np.arange(n), k_sub)
+        frac = np.tile(np.arange(k_sub + 1) / k_sub, n).reshape(n, k_sub + 1)
+        t0 = (frac[:, :-1] * h[:, None]).ravel()
+        t1 = np.where(frac[:, 1:] == 1.0, h[:, None], frac[:, 1:] * h[:, None]).ravel()
+        coarse = np.tile(np.arange(k_sub) % max(1, k_sub // 4) == 0, n)
+        for _ in range(40):
+            tm = 0.5 * (t0 + t1)
+            whole = self._gl8(span, t0, t1)
+            left, right = self._gl8(span, t0, tm), self._gl8(span, tm, t1)
+            bad = np.abs(whole - (left + right)) > 1e-13 * (left + right) + 1e-300
+            if not bad.any() or span.size + bad.sum() > _MAX_INTERVALS:
+                break
+            rep = np.where(bad, 2, 1)
+            first = np.cumsum(rep) - rep  # index of each old interval's first part
+            span = np.repeat(span, rep)
+            new_t0, new_t1 = np.repeat(t0, rep), np.repeat(t1, rep)
+            new_coarse = np.zeros(span.size, dtype=bool)
+            new_coarse[first] = coarse
+            bi = first[bad]
+            new_t1[bi] = tm[bad]
+            new_t0[bi + 1] = tm[bad]
+            t0, t1, coarse = new_t0, new_t1, new_coarse
+        return span, t0, t1, self._gl8(span, t0, t1), coarse
+
     def _ru(self, k: Any, t: Any) -> FloatArray:
         """dr/du (..., 3) on spans k at local parameters t (broadcast)."""
         c = self._coef[k]  # (..., 4, 3)
@@ -139,7 +192,8 @@ class Spline(Path):
         return c[..., 1, :] + tt * (2.0 * c[..., 2, :] + 3.0 * tt * c[..., 3, :])
 
     def _locate(self, s: float) -> tuple[int, float]:
-        """(span, local t) of u(s) for clamped scalar s."""
+        """(span, local t) of u(s) for clamped scalar s: Hermite estimate,
+        then safeguarded Newton (bisection fallback) on σ(t) = sL."""
         sl = self._s_list
         j = bisect_right(sl, s) - 1
         if j < 0:
@@ -147,10 +201,11 @@ class Spline(Path):
         elif j >= len(sl) - 1:
             j = len(sl) - 2
         k = self._span_list[j]
-        s0, s1 = sl[j], sl[j + 1]
-        ds = s1 - s0
+        s0 = sl[j]
+        ds = sl[j + 1] - s0
         w = (s - s0) / ds
-        t0, t1 = self._t_list[j], self._t_end_list[j]
+        lo = t0 = self._t_list[j]
+        hi = t1 = self._t_end_list[j]
         m0, m1 = self._du_list[j] * ds, self._du_list[j + 1] * ds
         w2, w3 = w * w, w * w * w
         t = (
@@ -159,15 +214,30 @@ class Spline(Path):
             + (-2 * w3 + 3 * w2) * t1
             + (w3 - w2) * m1
         )
-        # one Newton step on sigma(t) = s L (4-point Gauss–Legendre)
-        _, b, c, d = self._coef_list[k]
-        span_t = t - t0
-        acc = 0.0
-        for x, wt in _GL4:
-            tq = t0 + x * span_t
-            acc += wt * _speed(b, c, d, tq)
-        sig_err = (s0 * self._L + acc * span_t) - s * self._L
-        return k, t - sig_err / _speed(b, c, d, t)
+        if not lo <= t <= hi:
+            t = lo + w * (hi - lo)
+        q0, q1, q2, q3, q4 = self._q_list[k]
+        target = s * self._L - self._sigma_list[j]
+        tol = _NEWTON_TOL * (t1 - t0)
+        for _ in range(_MAX_INV_ITERS):
+            span_t = t - t0
+            acc = 0.0
+            for x, wt in _GL8:
+                u = t0 + x * span_t
+                acc += wt * math.sqrt(max(q0 + u * (q1 + u * (q2 + u * (q3 + u * q4))), 0.0))
+            err = acc * span_t - target
+            if err > 0.0:
+                hi = t
+            else:
+                lo = t
+            g = math.sqrt(max(q0 + t * (q1 + t * (q2 + t * (q3 + t * q4))), 0.0))
+            tn = t - err / g if g > 0.0 else 0.5 * (lo + hi)
+            if not lo <= tn <= hi:
+                tn = 0.5 * (lo + hi)
+            if abs(tn - t) <= tol:
+                return k, tn
+            t = tn
+        return k, t
 
     def _eval(self, s: float) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
         """(r, r_u, r_uu) at clamped scalar s."""
@@ -203,12 +273,12 @@ class Spline(Path):
 
     # ---------------------------------------------------------- vectorised
     def _locate_array(self, s: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
-        """(span (N,), local t (N,)) of u(s) for clamped s (N,)."""
+        """(span (N,), local t (N,)) of u(s) for clamped s (N,); vectorised
+        version of :meth:`_locate`."""
         sn = self._s_nodes
         j = np.clip(np.searchsorted(sn, s, side="right") - 1, 0, len(sn) - 2)
         k = self._span[j]
-        t0 = self._t_loc[j]
-        t1 = self._t_end[j]
+        t0, t1 = self._t_loc[j], self._t_end[j]
         ds = sn[j + 1] - sn[j]
         w = (s - sn[j]) / ds
         m0, m1 = self._dudS[j] * ds, self._dudS[j + 1] * ds
@@ -219,11 +289,28 @@ class Spline(Path):
             + (-2 * w3 + 3 * w2) * t1
             + (w3 - w2) * m1
         )
-        span_t = t - t0
-        tq = t0[:, None] + ((_GL4_X + 1.0) / 2.0) * span_t[:, None]  # (N, 4)
-        speed = np.linalg.norm(self._ru(k[:, None], tq), axis=-1)
-        sig_err = sn[j] * self._L + (speed @ (_GL4_W / 2.0)) * span_t - s * self._L
-        t = t - sig_err / np.linalg.norm(self._ru(k, t), axis=-1)
+        lo, hi = t0.copy(), t1.copy()
+        t = np.where((t >= lo) & (t <= hi), t, lo + w * (hi - lo))
+        target = s * self._L - self._sigma[j]
+        tol = _NEWTON_TOL * (t1 - t0)
+        act = np.arange(s.size)
+        for _ in range(_MAX_INV_ITERS):
+            ta, t0a, ka = t[act], t0[act], k[act]
+            span_t = ta - t0a
+            tq = t0a[:, None] + _GL8_U * span_t[:, None]  # (n, 8)
+            speed = self._speed(ka[:, None], tq)
+            err = (speed @ _GL8_WU) * span_t - target[act]
+            pos = err > 0.0
+            hi[act[pos]] = ta[pos]
+            lo[act[~pos]] = ta[~pos]
+            g = self._speed(ka, ta)
+            la, ha = lo[act], hi[act]
+            tn = np.where(g > 0.0, ta - err / np.where(g > 0.0, g, 1.0), 0.5 * (la + ha))
+            tn = np.where((tn >= la) & (tn <= ha), tn, 0.5 * (la + ha))
+            t[act] = tn
+            act = act[np.abs(tn - ta) > tol[act]]
+            if act.size == 0:
+                break
         return k, t
 
     def _derivatives(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -257,11 +344,3 @@ class Spline(Path):
 
     def _params(self) -> dict[str, Any]:
         return {"waypoints": self.waypoints.tolist()}
-
-
-def _speed(b: Any, c: Any, d: Any, t: float) -> float:
-    """‖dr/du‖ of one span at local t (b, c, d coefficient triples)."""
-    x = b[0] + t * (2.0 * c[0] + 3.0 * t * d[0])
-    y = b[1] + t * (2.0 * c[1] + 3.0 * t * d[1])
-    z = b[2] + t * (2.0 * c[2] + 3.0 * t * d[2])
-    return math.sqrt(x * x + y * y + z * z)

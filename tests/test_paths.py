@@ -359,3 +359,23 @@ def test_constructor_validation(factory, field: str) -> None:  # type: ignore[no
         factory()
     assert info.value.field == field
     assert str(info.value).startswith(field)
+
+
+def test_distance_many_pieces_blocked_search() -> None:
+    """Long paths use the blocked coarse search; compare with brute force."""
+    rng = np.random.default_rng(10)
+    wp = np.cumsum(rng.normal(size=(120, 3)) * 0.05, axis=0)
+    for path in (Polyline(wp, 0.02), Spline(wp)):
+        assert path._coarse_s().size > 300  # exercises the blocked branch
+        pts = rng.uniform(wp.min(0) - 0.05, wp.max(0) + 0.05, (150, 3))
+        pts[:50] = path.positions(rng.uniform(0, 1, 50)) + rng.normal(size=(50, 3)) * 1e-3
+        dense = path.positions(np.linspace(0, 1, 300001))
+        c = dense.mean(0)
+        q, x = pts - c, dense - c
+        d2 = (q * q).sum(1)[:, None] - 2 * q @ x.T + (x * x).sum(1)
+        brute = np.sqrt(np.maximum(d2.min(1), 0.0))
+        got = path.distance_to(pts)
+        assert np.all(got <= brute + 1e-9)
+        assert np.all(brute - got < 1e-5)
+        on = path.positions(rng.uniform(0, 1, 200))
+        assert path.distance_to(on).max() < 1e-7
