@@ -9,6 +9,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from controllers.inner_loop import InnerLoop, JointTarget
@@ -45,7 +47,7 @@ class PDGravity(InnerLoop):
 
     def __init__(self, params: PDParams | None = None, inertia_diag: np.ndarray | None = None):
         self.inertia_diag = np.ones(6) if inertia_diag is None else np.asarray(inertia_diag)
-        self.gravity_fn = None
+        self.gravity_fn: Callable[[np.ndarray], np.ndarray] | None = None
         self.set_params(params or PDParams())
 
     def set_params(self, params: PDParams) -> None:

@@ -39,10 +39,10 @@ class NominalModel:
         *,
         tcp_frame: str = "tcp",
         ft_frame: str = "ft_site",
-        link_scale: Sequence[float] | None = None,
-        armature: Sequence[float] | None = None,
-        viscous: Sequence[float] | None = None,
-        coulomb: Sequence[float] | None = None,
+        link_scale: Sequence[float] | np.ndarray | None = None,
+        armature: Sequence[float] | np.ndarray | None = None,
+        viscous: Sequence[float] | np.ndarray | None = None,
+        coulomb: Sequence[float] | np.ndarray | None = None,
         coulomb_eps: float = 0.02,
     ) -> None:
         """Build the model.

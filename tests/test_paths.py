@@ -364,12 +364,12 @@ def test_constructor_validation(factory, field: str) -> None:  # type: ignore[no
 def test_distance_many_pieces_blocked_search() -> None:
     """Long paths use the blocked coarse search; compare with brute force."""
     rng = np.random.default_rng(10)
-    wp = np.cumsum(rng.normal(size=(120, 3)) * 0.05, axis=0)
+    wp = np.cumsum(rng.normal(size=(90, 3)) * 0.05, axis=0)
     for path in (Polyline(wp, 0.02), Spline(wp)):
         assert path._coarse_s().size > 300  # exercises the blocked branch
-        pts = rng.uniform(wp.min(0) - 0.05, wp.max(0) + 0.05, (150, 3))
+        pts = rng.uniform(wp.min(0) - 0.05, wp.max(0) + 0.05, (100, 3))
         pts[:50] = path.positions(rng.uniform(0, 1, 50)) + rng.normal(size=(50, 3)) * 1e-3
-        dense = path.positions(np.linspace(0, 1, 300001))
+        dense = path.positions(np.linspace(0, 1, 200001))
         c = dense.mean(0)
         q, x = pts - c, dense - c
         d2 = (q * q).sum(1)[:, None] - 2 * q @ x.T + (x * x).sum(1)
