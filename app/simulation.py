@@ -68,7 +68,8 @@ class Simulation:
         self.R_hold = tool_down_orientation(self.plant)
         self.schedule = schedule or ForceSchedule([])
         self.recorder = Recorder(capacity) if record else None
-        self.extra_push = np.zeros(3)  # interactive pushes (web UI), world frame [N]
+        self._extra_push = np.zeros(3)
+        self._has_extra_push = False
         self.tool_mass, _ = self.model.payload([TOOL_BODY])
         self.start(path)
 
@@ -93,12 +94,22 @@ class Simulation:
         if self.recorder is not None:
             self.recorder.n = 0
 
+    @property
+    def extra_push(self) -> np.ndarray:
+        """Interactive pushes (web UI), world frame [N], added to the scripted human's."""
+        return self._extra_push
+
+    @extra_push.setter
+    def extra_push(self, f_world: np.ndarray) -> None:
+        self._extra_push = np.array(f_world, dtype=float).reshape(3)
+        self._has_extra_push = bool(self._extra_push.any())
+
     def tick(self) -> None:
         ctrl = self.controller
         plant = self.plant
         push = self.schedule.force(self.time, ctrl.outer.R_tnb)
-        if self.extra_push.any():
-            push = push + self.extra_push
+        if self._has_extra_push:
+            push = push + self._extra_push
         plant.set_push(push)
         tau = ctrl.step(plant.read_encoders(), plant.read_ft())
         plant.step(tau)

@@ -93,6 +93,11 @@ class NominalModel:
         self.R_base_tcp = np.eye(3)
         self.R_base_ft = np.eye(3)
         self._scratch = self.model.createData()
+        f_tcp, f_ft = self.model.frames[self.tcp_id], self.model.frames[self.ft_id]
+        self._ft_is_tcp_aligned = bool(
+            f_tcp.parentJoint == f_ft.parentJoint
+            and np.allclose(f_tcp.placement.rotation, f_ft.placement.rotation, atol=1e-15)
+        )
 
     def update(self, q: np.ndarray, dq: np.ndarray) -> NominalModel:
         """Evaluate dynamics and kinematics at joint angles q [rad] and rates dq [rad/s]."""
@@ -108,7 +113,9 @@ class NominalModel:
         tcp = data.oMf[self.tcp_id]
         self.p_base_tcp = tcp.translation
         self.R_base_tcp = tcp.rotation
-        self.R_base_ft = data.oMf[self.ft_id].rotation
+        self.R_base_ft = (
+            self.R_base_tcp if self._ft_is_tcp_aligned else data.oMf[self.ft_id].rotation
+        )
         return self
 
     def gravity(self, q: np.ndarray) -> np.ndarray:

@@ -181,7 +181,7 @@ class ConstraintParams:
     reach_stop: float = 0.01  # stop this close to full extension [m]
     floor_z: float = 0.02  # lowest allowed TCP height [m]
     floor_zone: float = 0.05  # slowing zone above the floor limit [m]
-    every_n_ticks: int = 10  # evaluate at 1 kHz / 10 = 100 Hz
+    every_n_ticks: int = 20  # evaluate at 1 kHz / 20 = 50 Hz (5 mm of travel at top speed)
 
     def __post_init__(self) -> None:
         _validate_all_positive(self, "constraints")
