@@ -68,16 +68,27 @@ class Plant:
         self.data.qvel[:] = 0.0
         self.push = np.zeros(3)
         mujoco.mj_forward(self.model, self.data)
+        self._bind_views()
         self._rng = np.random.default_rng(self.realism.seed if seed is None else seed)
         self._noise = np.empty((0, 3))
         self._noise_i = 0
         self.time = 0.0
 
+    def _bind_views(self) -> None:
+        """Views into MjData used every tick (MjData's buffers do not move)."""
+        d = self.data
+        self._qpos = d.qpos
+        self._ft = d.sensordata[self.ft_adr : self.ft_adr + 3]
+        self._xfrc = d.xfrc_applied[self.tool_id]
+        self._p_tcp = d.site_xpos[self.tcp_id]
+        self._p_com = d.xipos[self.tool_id]
+        self._ctrl = d.ctrl
+
     # -- what the controller sees --------------------------------------------------------
     def read_encoders(self) -> np.ndarray:
         """Joint angles (6,) quantised to the encoder resolution [rad]."""
         out = np.empty(6)
-        _quantise(self.data.qpos, self._res, out)
+        _quantise(self._qpos, self._res, out)
         return out
 
     def read_ft(self) -> np.ndarray:
@@ -88,7 +99,7 @@ class Plant:
             self._noise = self._rng.normal(0.0, sigma, size=(self.NOISE_BLOCK, 3))
             i = 0
         self._noise_i = i + 1
-        return self.data.sensordata[self.ft_adr : self.ft_adr + 3] + self._bias + self._noise[i]
+        return self._ft + self._bias + self._noise[i]
 
     # -- what the world does -------------------------------------------------------------
     def set_push(self, f_world: np.ndarray) -> None:
@@ -97,12 +108,9 @@ class Plant:
 
     def step(self, tau: np.ndarray) -> None:
         """Apply joint torques τ (6,) [N m] (saturated by the drives) for one period."""
-        d = self.data
-        _push_at_tcp(
-            d.xfrc_applied[self.tool_id], d.site_xpos[self.tcp_id], d.xipos[self.tool_id], self.push
-        )
-        d.ctrl[:6] = tau
-        mujoco.mj_step(self.model, d)
+        _push_at_tcp(self._xfrc, self._p_tcp, self._p_com, self.push)
+        self._ctrl[:6] = tau
+        mujoco.mj_step(self.model, self.data)
         self.time += self.dt
 
     def check(self) -> None:
@@ -118,9 +126,9 @@ class Plant:
     # -- truth, for logging only -----------------------------------------------------------
     @property
     def q_true(self) -> np.ndarray:
-        return self.data.qpos[:6]
+        return self._qpos[:6]
 
     @property
     def tcp_true(self) -> np.ndarray:
         """TCP position (3,) in the base (world) frame [m]."""
-        return self.data.site_xpos[self.tcp_id]
+        return self._p_tcp
