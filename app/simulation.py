@@ -8,6 +8,7 @@ logged. Used headless by ``guidesim run``/``bench`` and by the web server's thre
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -71,10 +72,22 @@ class Simulation:
         self._extra_push = np.zeros(3)
         self._has_extra_push = False
         self.tool_mass, _ = self.model.payload([TOOL_BODY])
+        # Inputs given between ticks, for recording sessions: (tick, kind, value) with kind
+        # "push" (extra_push (3,) [N]), "params" (ControllerParams), "inner" (name),
+        # "start" ((path, s0)). None = not recording.
+        self.input_log: list[tuple[int, str, Any]] | None = None
+        self.ticks = 0
         self.start(path)
 
+    def _log_input(self, kind: str, value: Any) -> None:
+        if self.input_log is not None:
+            self.input_log.append((self.ticks, kind, value))
+
     def start(self, path: Path, s0: float = 0.0) -> None:
-        """Place the robot at rest at r_p(s0) with the tool down, and restart the controller."""
+        """Place the robot at rest at r_p(s0) with the tool down, and restart the controller.
+
+        The time and tick count restart at 0 (a recording keeps its own tick offset)."""
+        self._log_input("start", (path, s0))
         self.path = path
         q0 = solve_ik(self.model, path.position(s0), self.R_hold, self.plant.home)
         self.plant.reset(q0, seed=self.config.seed)
@@ -101,8 +114,22 @@ class Simulation:
 
     @extra_push.setter
     def extra_push(self, f_world: np.ndarray) -> None:
-        self._extra_push = np.array(f_world, dtype=float).reshape(3)
-        self._has_extra_push = bool(self._extra_push.any())
+        new = np.array(f_world, dtype=float).reshape(3)
+        if self.input_log is not None and not np.array_equal(new, self._extra_push):
+            self._log_input("push", new.copy())
+        self._extra_push = new
+        self._has_extra_push = bool(new.any())
+
+    def apply_params(self, params: ControllerParams) -> None:
+        """New controller parameters from the next tick on (recorded when recording)."""
+        self._log_input("params", params)
+        self.controller.set_params(params)
+
+    def switch_inner(self, name: str) -> None:
+        """Switch the inner loop; it starts from the present state (recorded)."""
+        self._log_input("inner", name)
+        ctrl = self.controller
+        ctrl.set_inner(name, self.plant.read_encoders(), ctrl.vel.dq)
 
     def tick(self) -> None:
         ctrl = self.controller
