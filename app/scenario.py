@@ -122,9 +122,9 @@ def resolve_path(ref: str | dict[str, Any], base_dir: FsPath | None) -> Path:
 
 
 def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> Scenario:
+    if len(text) > MAX_BYTES:
+        raise ScenarioError(f"{source}: file too large (> {MAX_BYTES} bytes)")
     if isinstance(text, bytes):
-        if len(text) > MAX_BYTES:
-            raise ScenarioError(f"{source}: file too large (> {MAX_BYTES} bytes)")
         try:
             text = text.decode("utf-8")
         except UnicodeDecodeError as exc:
@@ -138,6 +138,8 @@ def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> 
         ) from None
     except ValueError as exc:
         raise ScenarioError(f"{source}: {exc}") from None
+    except RecursionError:
+        raise ScenarioError(f"{source}: JSON nested too deeply") from None
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: top level must be a JSON object")
     if data.get("format") != FORMAT:
