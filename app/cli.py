@@ -1,6 +1,7 @@
 """The ``guidesim`` command line.
 
-    guidesim run SCENARIO|FILE --out DIR [--inner NAME] [--set KEY=VALUE]... [--seed N]
+    guidesim run SCENARIO|FILE|SESSION --out DIR [--inner NAME] [--set KEY=VALUE]... [--seed N]
+                 [--path NAME|FILE [--data-dir DIR]]
     guidesim bench [--json]
     guidesim validate-path FILE
 
@@ -36,18 +37,70 @@ def _progress_bar(label: str):  # type: ignore[no-untyped-def]
     return show
 
 
+def _resolve_run_path(ref: str, data_dir: str | None):  # type: ignore[no-untyped-def]
+    """--path: a built-in name, a path file, or a path-library entry (--data-dir)."""
+    from app.library import EntryNotFoundError, LibraryNameError, PathLibrary
+    from app.scenario import ScenarioError, resolve_path
+    from paths import BUILTIN_PATHS
+
+    if ref in BUILTIN_PATHS or FsPath(ref).exists():
+        return resolve_path(ref, None)
+    lib = PathLibrary(data_dir)
+    try:
+        return lib.load(ref)
+    except (EntryNotFoundError, LibraryNameError):
+        raise ScenarioError(
+            f"--path {ref!r}: not a built-in path ({', '.join(BUILTIN_PATHS)}), "
+            f"an existing file, nor a saved path in {str(lib.data_dir)!r}"
+        ) from None
+
+
+def _cmd_run_session(args: argparse.Namespace) -> int:
+    """guidesim run SESSION_FILE: replay a recorded session (app.session)."""
+    from app.session import SessionError, load_session, replay, write_replay_outputs
+
+    given = [
+        opt
+        for opt, val in (
+            ("--set", args.set),
+            ("--path", args.path),
+            ("--inner", args.inner),
+            ("--seed", args.seed),
+        )
+        if val
+    ]
+    if given:
+        raise SessionError(
+            f"{args.scenario}: a session replays its recorded settings; "
+            f"{', '.join(given)} cannot be used with a session file"
+        )
+    session = load_session(args.scenario)
+    result = replay(session, _progress_bar(session.name))
+    out = FsPath(args.out)
+    write_replay_outputs(result, out, plots=not args.no_plots)
+    s = result.summary
+    print(
+        f"{session.name} (session replay, {len(session.events)} events, "
+        f"{session.duration_s:.3f} s): path RMSE {s.get('rmse_path_mm', float('nan')):.4f} mm, "
+        f"final s {s.get('final_s', float('nan')):.4f} -> {out}"
+    )
+    return 0
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from app.runner import make_config, run_scenario, write_outputs
     from app.scenario import load_scenario
+    from app.session import is_session_file
     from app.settings import parse_set_args
 
+    if is_session_file(args.scenario):  # session recordings replay (app.session)
+        return _cmd_run_session(args)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_args(args.set or [])
     if args.path:
-        from app.scenario import resolve_path
-
-        scenario.path = resolve_path(args.path, None)
-    config = make_config(scenario, inner=args.inner, overrides=overrides, seed=args.seed)
+        scenario.path = _resolve_run_path(args.path, args.data_dir)
+    inner = args.inner or "smc"
+    config = make_config(scenario, inner=inner, overrides=overrides, seed=args.seed)
     result = run_scenario(scenario, config, _progress_bar(scenario.name))
     out = FsPath(args.out)
     write_outputs(result, out, plots=not args.no_plots)
@@ -98,9 +151,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("run", help="run a scenario headless and write its results")
-    r.add_argument("scenario", help="linear, helix-fm, helix-fam, helix-cvf, or a scenario file")
+    r.add_argument(
+        "scenario",
+        help="linear, helix-fm, helix-fam, helix-cvf, a scenario file, or a session file",
+    )
     r.add_argument("--out", required=True, help="output directory")
-    r.add_argument("--inner", default="smc", choices=INNER_LOOPS, help="inner-loop controller")
+    r.add_argument(
+        "--inner", default=None, choices=INNER_LOOPS, help="inner-loop controller (default smc)"
+    )
     r.add_argument(
         "--set",
         action="append",
@@ -108,7 +166,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="override a parameter, e.g. admittance.c_min=400 (repeatable)",
     )
     r.add_argument("--seed", type=int, default=0, help="noise and mismatch seed")
-    r.add_argument("--path", help="follow this path (built-in name or path file) instead")
+    r.add_argument(
+        "--path", help="follow this path (built-in name, path file or saved path) instead"
+    )
+    r.add_argument(
+        "--data-dir",
+        help="path library directory for --path NAME (default $XDG_DATA_HOME/guidesim/paths)",
+    )
     r.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     r.set_defaults(func=cmd_run)
 

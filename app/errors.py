@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from app.library import LibraryError
 from app.plant import PlantDivergedError
 from app.realism import RealismError
 from app.scenario import ScenarioError
+from app.session import SessionError
 from app.settings import SettingError
 from controllers import ControllerConfigError
 from controllers.ik import IKError
@@ -19,5 +21,7 @@ USER_ERRORS: tuple[type[BaseException], ...] = (
     PathError,
     IKError,
     PlantDivergedError,
+    LibraryError,
+    SessionError,
     OSError,
 )

@@ -26,7 +26,7 @@ COLUMNS: tuple[str, ...] = (
     "fb",  # its TNB components [N]
     "v",  # commanded speed along the path [m/s]
     "c",  # virtual damping [N s/m]
-    "mode",  # 0 virtual force, 1 human, 2 at goal, 3 at start
+    "mode",  # 0 virtual force, 1 human, 2 at goal, 3 at start, 4 yielding, 5 joint move
     *(f"tau{i}" for i in range(1, 7)),  # commanded joint torque [N m]
     "hx",
     "hy",

@@ -23,6 +23,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from app.forces import ForceSchedule, Push
+from app.text import UserError
 from paths import BUILTIN_PATHS, Path, PathFileError, load_path, path_from_spec
 
 FORMAT = "guidesim-scenario"
@@ -30,7 +31,7 @@ VERSIONS = (1,)
 MAX_BYTES = 1_000_000
 
 
-class ScenarioError(ValueError):
+class ScenarioError(UserError):
     """A scenario file or name is invalid; the message is one line naming the problem."""
 
 

@@ -13,10 +13,11 @@ import math
 from typing import Any
 
 from app.realism import Realism, RealismError
+from app.text import UserError
 from controllers import ControllerConfigError, ControllerParams
 
 
-class SettingError(ValueError):
+class SettingError(UserError):
     """An override names an unknown key or has a value of the wrong kind."""
 
 

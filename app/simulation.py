@@ -162,7 +162,7 @@ class Simulation:
             outer.R_tnb,
             v,
             outer.c,
-            int(outer.mode),
+            int(ctrl.mode),
             ctrl.tau,
             push,
             ctrl.gain_fwd if v >= 0 else ctrl.gain_bwd,

@@ -23,6 +23,7 @@ from controllers.outer_loop import Mode, OuterLoop
 from controllers.params import ControllerParams
 from controllers.reference import JointReference
 from controllers.smc import ModifiedSMC
+from controllers.supervisor import Phase, Supervisor
 from paths import Path
 
 INNER_LOOPS = ("smc", "computed-torque", "pd-gravity", "fosmc", "fosmc-bl")
@@ -94,6 +95,7 @@ class DualLoopController:
         self.tau = np.zeros(6)
         self._dr_d_prev = np.zeros(3)
         self._h = np.zeros(6)
+        self.supervisor = Supervisor(q0, s0, self.dt, self.params.recovery)
         self.a_tool = np.zeros(3)
 
     @staticmethod
@@ -114,6 +116,7 @@ class DualLoopController:
         self.reference.set_params(params.reference)
         self.constraints.set_params(params.constraints)
         self.conditioner.set_params(params.conditioning)
+        self.supervisor.set_params(params.recovery)
         inner = self.inner
         if isinstance(inner, ModifiedSMC):
             inner.set_params(params.smc)
@@ -143,6 +146,9 @@ class DualLoopController:
         model = self.model.update(q, dq)
         f_ext = self.conditioner.step(ft_reading, model.R_base_ft, self.a_tool)
         outer = self.outer
+        sup = self.supervisor
+        if sup.phase != Phase.TRACKING:
+            return self._supervised_step(q, dq, f_ext)
         if self.conditioner.tared:
             if self.tick % self.params.constraints.every_n_ticks == 0:
                 data = model.data
@@ -159,19 +165,56 @@ class DualLoopController:
         dr_d = outer.dr_d
         self.a_tool = (dr_d - self._dr_d_prev) / dt
         self._dr_d_prev = dr_d
-        target = self.reference.step(
-            model.J, model.p_base_tcp, model.R_base_tcp, outer.r_d, dr_d, dt
-        )
+        reference = self.reference
+        target = reference.step(q, model.J, model.p_base_tcp, model.R_base_tcp, outer.r_d, dr_d, dt)
+        e = reference.e_pos
+        if sup.tracking_tick(float(np.sqrt(e @ e)), target.q, outer.s):
+            outer.hold()
+        return self._torque(q, dq, f_ext)
+
+    def _torque(self, q: np.ndarray, dq: np.ndarray, f_ext: np.ndarray) -> np.ndarray:
+        model = self.model
         # Decision: eq. (1) carries J^T F_ext and the sensor measures F_ext, so the nominal
         # nonlinear term includes the measured push; the SMC then only rejects its error.
         h = self._h
         minus_jt_force(model.h, model.J, f_ext, h)
-        tau = self.inner.torque(q, dq, target, model.M, h, model.f, dt)
+        tau = self.inner.torque(q, dq, self.reference.target, model.M, h, model.f, self.dt)
         clip_symmetric(tau, self.torque_limit)
         self.tau = tau
         self.tick += 1
-        return self.tau
+        return tau
+
+    def _supervised_step(self, q: np.ndarray, dq: np.ndarray, f_ext: np.ndarray) -> np.ndarray:
+        """Yielding (reference = measured angles) or a joint move (approach, recovery)."""
+        sup = self.supervisor
+        tgt = self.reference.target
+        self.a_tool = np.zeros(3)
+        if sup.phase == Phase.YIELDING:
+            tgt.q, tgt.dq, tgt.ddq = q.copy(), np.zeros(6), np.zeros(6)
+            f_norm = float(np.sqrt(f_ext @ f_ext))
+            if sup.yielding_tick(f_norm, self.params.admittance.f_th, q):
+                self.inner.reset(q, dq, tgt)
+            return self._torque(q, dq, f_ext)
+        tgt.q, tgt.dq, tgt.ddq = (x.copy() for x in sup.moving_tick()[:3])
+        if sup.phase == Phase.TRACKING:  # the move just ended: resume on the path
+            self.outer.set_path(self.outer.path, sup.s_resume)
+            self.reference.reset(tgt.q)
+            self._dr_d_prev = np.zeros(3)
+        return self._torque(q, dq, f_ext)
+
+    def begin_approach(
+        self, path: Path, q_goal: np.ndarray, q: np.ndarray, s0: float = 0.0
+    ) -> None:
+        """Move in joint space from q to q_goal (the tool at r_p(s0)), then follow ``path``."""
+        self.outer.set_path(path, s0)
+        self.supervisor.begin_move(q, q_goal, s0, "approaching")
+        self.inner.reset(q, self.vel.dq, self.reference.target)
 
     @property
     def mode(self) -> Mode:
+        phase = self.supervisor.phase
+        if phase == Phase.YIELDING:
+            return Mode.YIELDING
+        if phase == Phase.MOVING:
+            return Mode.MOVING
         return self.outer.mode

@@ -125,18 +125,25 @@ def dls_rates(J, twist, lam2, rows, dq):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _clamp_norm3(v, offset, limit):  # pragma: no cover - compiled
+    """Scale v[offset:offset+3] so its norm is at most ``limit``."""
+    n = math.sqrt(v[offset] ** 2 + v[offset + 1] ** 2 + v[offset + 2] ** 2)
+    if n > limit:
+        k = limit / n
+        for i in range(3):
+            v[offset + i] *= k
+
+
+@njit(cache=True)
 def reference_step(
     J,
+    q,
     p_tcp,
     R_tcp,
     r_d,
     dr_d,
     R_hold,
-    k_pos,
-    k_rot,
-    lam2,
-    alpha,
-    dt,
+    gains,
     full_pose,
     q_d,
     dq_d,
@@ -145,11 +152,21 @@ def reference_step(
     e_pos,
     e_rot,
 ):  # pragma: no cover - compiled
-    """Eq. (16) with the held orientation; integrates q_d, differentiates q̇_d (in place)."""
-    twist = np.zeros(6)
+    """Eq. (16) with the held orientation; integrates q_d, differentiates q̇_d (in place).
+
+    ``gains`` = (k_pos, k_rot, λ², alpha of the q̈_d filter, dt, v_fb_max, w_fb_max, dq_max,
+    q_lag_max). Beyond the paper, for pushes the drives cannot resist: the error feedback
+    K (r_d − r) is capped at v_fb_max [m/s] (w_fb_max [rad/s] for the orientation), the joint
+    rates at dq_max [rad/s], and q_d is kept within q_lag_max [rad] of the measured q, so the
+    reference never runs away while the arm is overpowered and returns at a bounded speed.
+    """
+    k_pos, k_rot, lam2, alpha, dt = gains[0], gains[1], gains[2], gains[3], gains[4]
+    v_fb_max, w_fb_max, dq_max, q_lag_max = gains[5], gains[6], gains[7], gains[8]
+    fb = np.zeros(6)
     for i in range(3):
         e_pos[i] = r_d[i] - p_tcp[i]
-        twist[i] = dr_d[i] + k_pos * e_pos[i]
+        fb[i] = k_pos * e_pos[i]
+    _clamp_norm3(fb, 0, v_fb_max)
     rows = 3
     if full_pose:
         Rerr = np.empty((3, 3))
@@ -162,14 +179,28 @@ def reference_step(
                 )  # R_hold R_tcpᵀ
         log3(Rerr, e_rot)
         for i in range(3):
-            twist[3 + i] = k_rot * e_rot[i]
+            fb[3 + i] = k_rot * e_rot[i]
+        _clamp_norm3(fb, 3, w_fb_max)
         rows = 6
+    twist = np.zeros(6)
+    for i in range(3):
+        twist[i] = dr_d[i] + fb[i]
+        twist[3 + i] = fb[3 + i]
     dq = np.empty(6)
     dls_rates(J, twist, lam2, rows, dq)
     for i in range(6):
+        if dq[i] > dq_max:
+            dq[i] = dq_max
+        elif dq[i] < -dq_max:
+            dq[i] = -dq_max
         ddq_d[i] += alpha * ((dq[i] - dq_prev[i]) / dt - ddq_d[i])
         dq_prev[i] = dq[i]
-        q_d[i] += dq[i] * dt
+        qn = q_d[i] + dq[i] * dt
+        if qn > q[i] + q_lag_max:
+            qn = q[i] + q_lag_max
+        elif qn < q[i] - q_lag_max:
+            qn = q[i] - q_lag_max
+        q_d[i] = qn
         dq_d[i] = dq[i]
 
 

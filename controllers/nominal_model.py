@@ -103,19 +103,20 @@ class NominalModel:
         """Evaluate dynamics and kinematics at joint angles q [rad] and rates dq [rad/s]."""
         model, data = self.model, self.data
         pin.computeAllTerms(model, data, q, dq)
-        pin.updateFramePlacements(model, data)
         M = data.M
         symmetrize_upper(M)  # Pinocchio fills the upper triangle only
         self.M = M
         self.h = data.nle
         friction(self.viscous, self.coulomb, self.coulomb_eps, dq, self.f)
+        # getFrameJacobian also updates data.oMf[tcp_id] (no updateFramePlacements needed)
         self.J = pin.getFrameJacobian(model, data, self.tcp_id, LWA)
         tcp = data.oMf[self.tcp_id]
         self.p_base_tcp = tcp.translation
         self.R_base_tcp = tcp.rotation
-        self.R_base_ft = (
-            self.R_base_tcp if self._ft_is_tcp_aligned else data.oMf[self.ft_id].rotation
-        )
+        if self._ft_is_tcp_aligned:
+            self.R_base_ft = self.R_base_tcp
+        else:
+            self.R_base_ft = pin.updateFramePlacement(model, data, self.ft_id).rotation
         return self
 
     def gravity(self, q: np.ndarray) -> np.ndarray:

@@ -31,6 +31,8 @@ class Mode(IntEnum):
     HUMAN = 1  # a push above f_th: its tangential component
     GOAL = 2  # at s = 1, nothing drives it further forward
     START = 3  # at s = 0, nothing drives it further backward
+    YIELDING = 4  # overpowered: floating until the push ends (controllers/supervisor.py)
+    MOVING = 5  # a joint move: approaching the path or recovering onto it
 
 
 class OuterLoop:
@@ -66,6 +68,11 @@ class OuterLoop:
     def c(self) -> float:
         """Current virtual damping [N s/m]."""
         return self.admittance.c
+
+    def hold(self) -> None:
+        """Stop at the present s (speed and force state to zero)."""
+        self.admittance.v = 0.0
+        self.dr_d = np.zeros(3)
 
     def step(
         self, f_ext: np.ndarray, dt: float, gain_fwd: float = 1.0, gain_bwd: float = 1.0

@@ -155,9 +155,22 @@ class ReferenceParams:
     damping: float = 1e-4  # DLS damping far from singularity [m^2]
     accel_filter_hz: float = 100.0  # low-pass on the differentiated q̇_d [Hz]
     orientation: str = "fixed"  # "fixed" (6-D task, paper) or "free" (3-D position task)
+    v_fb_max: float = 0.25  # cap on |K (r_d − r)| [m/s] (see controllers/reference.py)
+    w_fb_max: float = 0.5  # cap on the orientation feedback [rad/s]
+    dq_max: float = 2.0  # cap on |q̇_d| per joint [rad/s] (RA605 joints: ~3-7 rad/s)
+    q_lag_max: float = 0.05  # q_d never further than this from the measured q [rad]
 
     def __post_init__(self) -> None:
-        for name in ("k_pos", "k_rot", "damping", "accel_filter_hz"):
+        for name in (
+            "k_pos",
+            "k_rot",
+            "damping",
+            "accel_filter_hz",
+            "v_fb_max",
+            "w_fb_max",
+            "dq_max",
+            "q_lag_max",
+        ):
             _check_positive("reference", name, getattr(self, name))
         if self.orientation not in ("fixed", "free"):
             raise ControllerConfigError(
@@ -195,6 +208,22 @@ class ConstraintParams:
 
 
 @dataclass(frozen=True)
+class RecoveryParams:
+    """Yield when overpowered, then move back (controllers/supervisor.py); beyond the paper."""
+
+    disturb_error: float = 0.03  # |r_d − r| that means the drives were overpowered [m]
+    good_error: float = 0.001  # below this the configuration is remembered as good [m]
+    release_s: float = 0.3  # force below f_th this long before moving back [s]
+    move_speed: float = 0.5  # joint speed limit of approach/recovery moves [rad/s]
+    move_accel: float = 2.0  # joint acceleration limit of those moves [rad/s^2]
+
+    def __post_init__(self) -> None:
+        _validate_all_positive(self, "recovery")
+        if self.good_error >= self.disturb_error:
+            raise ControllerConfigError("recovery.good_error: must be < disturb_error")
+
+
+@dataclass(frozen=True)
 class ConditioningParams:
     """F/T signal conditioning: tare, tool gravity/inertia compensation, low-pass, rotation."""
 
@@ -216,3 +245,4 @@ class ControllerParams:
     reference: ReferenceParams = field(default_factory=ReferenceParams)
     constraints: ConstraintParams = field(default_factory=ConstraintParams)
     conditioning: ConditioningParams = field(default_factory=ConditioningParams)
+    recovery: RecoveryParams = field(default_factory=RecoveryParams)

@@ -8,6 +8,12 @@ orientation, ω = K_rot log(R_d Rᵀ) with R_d the orientation held. ``orientati
 the 3-D position task alone (minimum-norm joint rates; the wrist then drifts freely).
 J⁺ is a damped least-squares inverse Jᵀ(J Jᵀ + λ² I)⁻¹ with a tiny λ², which equals J⁻¹ away
 from singularities. q_d integrates q̇_d; q̈_d is its low-passed finite difference.
+
+Beyond the paper, for a push the drives cannot resist (hundreds of newtons): the error feedback
+is capped (``v_fb_max``, ``w_fb_max``), the joint rates too (``dq_max``), and q_d stays within
+``q_lag_max`` of the measured angles. In normal operation the errors are a thousand times
+below these caps, so eq. (16) holds exactly; an overpowered arm yields and then returns to the
+path at a bounded speed instead of winding the reference up.
 """
 
 from __future__ import annotations
@@ -29,7 +35,7 @@ class JointReference:
         self.R_hold = np.array(R_hold, dtype=float)  # (3, 3) tool orientation held, base frame
         self.target = JointTarget(np.array(q0, dtype=float), np.zeros(6), np.zeros(6))
         self._dq_prev = np.zeros(6)
-        self._alpha = 0.0
+        self._gains = np.zeros(9)
         self._alpha_dt = -1.0
         self._alpha_params: ReferenceParams | None = None
         self.e_pos = np.zeros(3)  # r_d − r [m]
@@ -46,6 +52,7 @@ class JointReference:
 
     def step(
         self,
+        q: np.ndarray,
         J: np.ndarray,
         p_tcp: np.ndarray,
         R_tcp: np.ndarray,
@@ -56,6 +63,7 @@ class JointReference:
         """Advance q_d by one tick.
 
         Args:
+            q: (6,) measured joint angles [rad] (q_d is kept within q_lag_max of them).
             J: (6, 6) TCP Jacobian at the measured q (world-aligned; rows linear, angular).
             p_tcp, R_tcp: measured TCP position (3,) [m] and orientation (3, 3), base frame.
             r_d, dr_d: desired TCP position (3,) [m] and velocity (3,) [m/s].
@@ -63,20 +71,30 @@ class JointReference:
         p = self.params
         tgt = self.target
         if dt != self._alpha_dt or p is not self._alpha_params:
-            self._alpha = 1.0 - math.exp(-2.0 * math.pi * p.accel_filter_hz * dt)
+            alpha = 1.0 - math.exp(-2.0 * math.pi * p.accel_filter_hz * dt)
+            self._gains = np.array(
+                [
+                    p.k_pos,
+                    p.k_rot,
+                    p.damping,
+                    alpha,
+                    dt,
+                    p.v_fb_max,
+                    p.w_fb_max,
+                    p.dq_max,
+                    p.q_lag_max,
+                ]
+            )
             self._alpha_dt, self._alpha_params = dt, p
         reference_step(
             J,
+            q,
             p_tcp,
             R_tcp,
             r_d,
             dr_d,
             self.R_hold,
-            p.k_pos,
-            p.k_rot,
-            p.damping,
-            self._alpha,
-            dt,
+            self._gains,
             p.orientation == "fixed",
             tgt.q,
             tgt.dq,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pinocchio as pin
+import pytest
 
 from controllers import NominalModel
 from controllers.nominal_model import LWA
@@ -92,3 +93,19 @@ def test_frame_jacobian_reference_frame_is_world_aligned(exact_model: NominalMod
     J_lwa = pin.computeFrameJacobian(exact_model.model, data, home_q, exact_model.tcp_id, LWA)
     R = data.oMf[exact_model.tcp_id].rotation
     np.testing.assert_allclose(R @ J_local[:3], J_lwa[:3], atol=1e-12)
+
+
+@pytest.mark.parametrize("ft_frame", ["ft_site", "link5"])
+def test_update_gives_fresh_frame_poses(ft_frame, home_q):
+    """update() must not reuse stale frame placements (TCP and F/T frames)."""
+    from assets import MODEL_XML
+
+    model = NominalModel(MODEL_XML, ft_frame=ft_frame)
+    rng = np.random.default_rng(6)
+    for _ in range(5):
+        q = home_q + rng.uniform(-0.5, 0.5, 6)
+        model.update(q, np.zeros(6))
+        data = model.model.createData()
+        pin.framesForwardKinematics(model.model, data, q)
+        np.testing.assert_allclose(model.p_base_tcp, data.oMf[model.tcp_id].translation, atol=1e-12)
+        np.testing.assert_allclose(model.R_base_ft, data.oMf[model.ft_id].rotation, atol=1e-12)

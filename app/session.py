@@ -1,0 +1,798 @@
+"""Session recordings: record a live demonstration, save it, replay it exactly.
+
+Recording (between ticks, on the thread that ticks the simulation)::
+
+    rec = SessionRecording()
+    rec.start(sim, "helix demo")          # restarts sim at its current s, starts sim.input_log
+    ... sim.tick(); sim.extra_push = f; sim.apply_params(p); sim.switch_inner("pd") ...
+    rec.note_client_push("browser-1", sim.ticks, f)   # optional metadata per client
+    session = rec.stop()                  # -> Session
+    save_session(session, "demo.json")    # atomic; or session.to_json() / to_bytes()
+
+``start`` restarts the simulation (``sim.start(sim.path, s)`` at the current path parameter,
+robot at rest): the state a replay starts from must be reproducible, and the live state
+mid-run is not. The controller params / inner loop in effect and a push being held are
+re-applied right after the restart and recorded as tick-0 events, so nothing the user set is
+lost.
+
+Replaying: ``result = replay(session)`` builds a fresh ``Simulation(record=True)`` from the
+session's config, restarts it at ``s0`` exactly as the recording did, and applies each event
+before the tick whose index equals the event's tick, strictly in file order (a ``"start"``
+event resets the tick count to 0 like :meth:`Simulation.start`). The rows are bit-identical
+to the live run's. ``result.rows`` concatenates all restart segments (the ``t`` column
+restarts at 0 in each; ``result.segments`` gives their first rows and paths).
+
+``guidesim run SESSION.json --out DIR`` replays a session file (``trajectory.csv``,
+``summary.json``, plots) — a session file is the scenario format for recorded sessions.
+
+Scrubbing (browser replay): ``pb = SessionPlayback(session)`` (replays once, or pass
+``rows=``), then ``pb.duration_s``, ``pb.frame_at(t) -> dict`` (``t`` in session time [s],
+see :meth:`SessionPlayback.frame_at`), ``pb.markers()`` (event times for the timeline),
+``pb.write_csv(file)`` / ``pb.csv_bytes()`` for the download.
+
+Session file (``"format": "guidesim-session", "version": 1``)::
+
+    {"format": "guidesim-session", "version": 1, "name": "helix demo", "description": "",
+     "created": "2025-01-01T12:00:00+00:00", "scenario": "helix demo",
+     "path": {...guidesim-path spec...}, "s0": 0.0, "seed": 0,
+     "realism": {"ft_noise_n": 0.1, "ft_bias_n": [0.8, -0.5, 1.2], ...all fields...},
+     "inner": "smc", "params": {...dataclasses.asdict(ControllerParams)...},
+     "pushes": [...scripted pushes of the scenario, as in scenario files...],
+     "dt": 0.001, "ticks": 2000, "duration_s": 2.0,
+     "events": [[0, "push", [0.0, 10.0, 0.0]], [500, "params", {...full dict...}],
+                [900, "inner", "pd"], [1200, "start", {"path": {...}, "s0": 0.3}]],
+     "clients": {"browser-1": [[12, [0.0, 10.0, 0.0]]]}}
+
+``inner``/``params`` are the simulation's configuration (what a restart returns to); changes
+are events. Floats are written with ``repr`` precision, so params and pushes round-trip
+exactly (:func:`params_from_dict` rebuilds the frozen dataclasses, lists → tuples; missing
+keys take their defaults, unknown keys are refused). Every problem raises
+:class:`SessionError` with one line naming the field. Files: at most :data:`MAX_BYTES`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import io
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path as FsPath
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from app.forces import ForceSchedule, Push
+from app.realism import Realism, RealismError
+from app.recorder import COLUMNS, INDEX, Recorder
+from app.simulation import SimConfig, Simulation
+from controllers import INNER_LOOPS, ControllerConfigError, ControllerParams, Mode
+from paths import BUILTIN_PATHS, Path, PathFileError, path_from_spec
+
+FORMAT = "guidesim-session"
+VERSIONS = (1,)
+MAX_BYTES = 50_000_000  # a long demonstration with a busy mouse: ~60 bytes per push change
+MAX_EVENTS = 1_000_000
+MAX_TICKS = 3_600_000  # one hour at 1 kHz
+
+
+class SessionError(ValueError):
+    """A session file or recording is invalid; the message is one line naming the problem."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(" ".join(str(message).split()))
+
+
+# ----------------------------------------------------------------------------- params
+def params_from_dict(data: Any, *, prefix: str = "params") -> ControllerParams:
+    """Rebuild :class:`ControllerParams` from ``dataclasses.asdict`` output (or its JSON)."""
+    return _dataclass_from_dict(ControllerParams, data, prefix)
+
+
+def _dataclass_from_dict(cls: type, data: Any, prefix: str) -> Any:
+    if not isinstance(data, dict):
+        raise SessionError(f"{prefix}: must be an object (got {type(data).__name__})")
+    template = cls()
+    names = {f.name for f in dataclasses.fields(cls)}
+    for key in data:
+        if key not in names:
+            raise SessionError(f"{prefix}.{key}: unknown field")
+    kwargs: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if f.name not in data:
+            continue
+        where = f"{prefix}.{f.name}"
+        current = getattr(template, f.name)
+        raw = data[f.name]
+        if dataclasses.is_dataclass(current):
+            kwargs[f.name] = _dataclass_from_dict(type(current), raw, where)
+        else:
+            kwargs[f.name] = _value_like(current, raw, where)
+    try:
+        return cls(**kwargs)
+    except (ControllerConfigError, RealismError) as exc:
+        raise SessionError(f"{prefix}: {exc}") from None
+
+
+def _number(raw: Any, where: str) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+        raise SessionError(f"{where}: must be a number (got {_short(raw)})")
+    val = float(raw)
+    if not math.isfinite(val):
+        raise SessionError(f"{where}: must be finite (got {raw!r})")
+    return val
+
+
+def _value_like(current: Any, raw: Any, where: str) -> Any:
+    if isinstance(current, bool):
+        if not isinstance(raw, bool):
+            raise SessionError(f"{where}: must be true or false (got {_short(raw)})")
+        return raw
+    if isinstance(current, str):
+        if not isinstance(raw, str):
+            raise SessionError(f"{where}: must be text (got {_short(raw)})")
+        return raw
+    if isinstance(current, tuple):
+        if not isinstance(raw, (list, tuple)) or len(raw) != len(current):
+            raise SessionError(f"{where}: needs {len(current)} numbers (got {_short(raw)})")
+        return tuple(_number(x, f"{where}[{i}]") for i, x in enumerate(raw))
+    if isinstance(current, int):
+        val = _number(raw, where)
+        if val != int(val):
+            raise SessionError(f"{where}: must be a whole number (got {raw!r})")
+        return int(val)
+    return _number(raw, where)
+
+
+def _short(value: Any, limit: int = 40) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def realism_from_dict(data: Any) -> Realism:
+    return _dataclass_from_dict(Realism, data, "realism")
+
+
+def realism_to_dict(realism: Realism) -> dict[str, Any]:
+    d = dataclasses.asdict(realism)
+    d["ft_bias_n"] = list(realism.ft_bias_n)
+    return d
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return [_jsonable(v) for v in obj.tolist()]
+    if isinstance(obj, np.floating):
+        return float(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+def params_to_dict(params: ControllerParams) -> dict[str, Any]:
+    return _jsonable(dataclasses.asdict(params))
+
+
+# ----------------------------------------------------------------------------- the session
+@dataclass
+class Session:
+    """A recorded demonstration: initial config + the inputs, tick by tick.
+
+    ``events`` is a list of ``(tick, kind, value)`` with value types as in
+    :attr:`Simulation.input_log`: "push" → ndarray (3,) [N] world frame, "params" →
+    ControllerParams, "inner" → str, "start" → (Path, s0).
+    """
+
+    name: str
+    path: Path
+    s0: float
+    seed: int
+    realism: Realism
+    inner: str
+    params: ControllerParams
+    ticks: int
+    events: list[tuple[int, str, Any]]
+    pushes: list[Push] = field(default_factory=list)
+    scenario: str = ""
+    description: str = ""
+    created: str = ""
+    dt: float = 0.001
+    clients: dict[str, list[tuple[int, list[float]]]] = field(default_factory=dict)
+
+    @property
+    def duration_s(self) -> float:
+        return self.ticks * self.dt
+
+    @property
+    def config(self) -> SimConfig:
+        return SimConfig(params=self.params, realism=self.realism, inner=self.inner, seed=self.seed)
+
+    # -- serialisation -------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "version": 1,
+            "name": self.name,
+            "description": self.description,
+            "created": self.created,
+            "scenario": self.scenario,
+            "path": self.path.to_spec(),
+            "s0": float(self.s0),
+            "seed": int(self.seed),
+            "realism": realism_to_dict(self.realism),
+            "inner": self.inner,
+            "params": params_to_dict(self.params),
+            "pushes": [_jsonable(dataclasses.asdict(p)) for p in self.pushes],
+            "dt": float(self.dt),
+            "ticks": int(self.ticks),
+            "duration_s": float(self.duration_s),
+            "events": [_event_to_json(e) for e in self.events],
+            "clients": {k: [[int(t), _jsonable(f)] for t, f in v] for k, v in self.clients.items()},
+        }
+
+    def to_json(self) -> str:
+        """One top-level field per line, one event per line (compact, diff-friendly)."""
+        d = self.to_dict()
+        events = d.pop("events")
+
+        def dump(v: Any) -> str:
+            return json.dumps(v, allow_nan=False, separators=(",", ": "), ensure_ascii=False)
+
+        lines = [f" {json.dumps(k)}: {dump(v)}" for k, v in d.items()]
+        if events:
+            body = ",\n  ".join(dump(e) for e in events)
+            lines.append(f' "events": [\n  {body}\n ]')
+        else:
+            lines.append(' "events": []')
+        return "{\n" + ",\n".join(lines) + "\n}\n"
+
+    def to_bytes(self) -> bytes:
+        return self.to_json().encode("utf-8")
+
+
+def _event_to_json(event: tuple[int, str, Any]) -> list[Any]:
+    tick, kind, value = event
+    if kind == "push":
+        v: Any = [float(x) for x in np.asarray(value, dtype=float).reshape(3)]
+    elif kind == "params":
+        v = params_to_dict(value)
+    elif kind == "inner":
+        v = str(value)
+    elif kind == "start":
+        path, s0 = value
+        v = {"path": path.to_spec(), "s0": float(s0)}
+    else:
+        raise SessionError(f"events: unknown event kind {kind!r}")
+    return [int(tick), kind, v]
+
+
+# ----------------------------------------------------------------------------- validation
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _PushModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    start_s: Finite = Field(ge=0)
+    end_s: Finite = Field(ge=0)
+    direction: tuple[Finite, Finite, Finite]
+    magnitude_n: Finite = Field(ge=0, le=2000)
+    frame: Literal["base", "tnb"] = "base"
+    ramp_s: Finite = Field(default=0.3, ge=0, le=60)
+    tremor_n: Finite = Field(default=0.0, ge=0, le=200)
+
+
+class _SessionModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    format: Literal["guidesim-session"]
+    version: int
+    name: str = Field(min_length=1, max_length=200)
+    description: str = Field(default="", max_length=5000)
+    created: str = Field(default="", max_length=100)
+    scenario: str = Field(default="", max_length=200)
+    path: str | dict[str, Any]
+    s0: Finite = Field(default=0.0, ge=0, le=1)
+    seed: int = 0
+    realism: dict[str, Any] = Field(default_factory=dict)
+    inner: Literal[INNER_LOOPS] = "smc"  # type: ignore[valid-type]
+    params: dict[str, Any] = Field(default_factory=dict)
+    pushes: list[_PushModel] = Field(default_factory=list, max_length=1000)
+    dt: Finite = 0.001
+    ticks: int = Field(ge=0, le=MAX_TICKS)
+    duration_s: Finite | None = None
+    events: list[list[Any]] = Field(default_factory=list, max_length=MAX_EVENTS)
+    clients: dict[str, list[list[Any]]] = Field(default_factory=dict)
+
+
+def _one_line(exc: ValidationError) -> str:
+    err = exc.errors(include_url=False)[0]
+    loc = ".".join(str(x) for x in err["loc"]) or "(root)"
+    more = f" (+{len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
+    return f"{loc}: {err['msg']}{more}"
+
+
+def _path(ref: Any, where: str) -> Path:
+    try:
+        if isinstance(ref, str):
+            if ref not in BUILTIN_PATHS:
+                raise SessionError(f"{where}: unknown built-in path {ref!r}")
+            return BUILTIN_PATHS[ref]()
+        return path_from_spec(ref)
+    except PathFileError as exc:
+        raise SessionError(f"{where}: {exc}") from None
+
+
+def _event_from_json(i: int, raw: list[Any]) -> tuple[int, str, Any]:
+    where = f"events[{i}]"
+    if len(raw) != 3:
+        raise SessionError(f"{where}: must be [tick, kind, value] (got {len(raw)} items)")
+    tick, kind, value = raw
+    if isinstance(tick, bool) or not isinstance(tick, int) or not 0 <= tick <= MAX_TICKS:
+        raise SessionError(f"{where}: tick must be a whole number >= 0 (got {_short(tick)})")
+    if kind == "push":
+        if not isinstance(value, list) or len(value) != 3:
+            raise SessionError(f"{where}: push needs 3 numbers [N] (got {_short(value)})")
+        f = np.array([_number(x, f"{where}.push[{k}]") for k, x in enumerate(value)])
+        if float(np.abs(f).max()) > 2000.0:
+            raise SessionError(f"{where}: push magnitude above 2000 N (got {_short(value)})")
+        return tick, kind, f
+    if kind == "params":
+        return tick, kind, params_from_dict(value, prefix=f"{where}.params")
+    if kind == "inner":
+        if value not in INNER_LOOPS:
+            raise SessionError(
+                f"{where}: inner must be one of {', '.join(INNER_LOOPS)} (got {_short(value)})"
+            )
+        return tick, kind, value
+    if kind == "start":
+        if not isinstance(value, dict) or set(value) != {"path", "s0"}:
+            raise SessionError(f"{where}: start needs {{'path': ..., 's0': ...}}")
+        s0 = _number(value["s0"], f"{where}.s0")
+        if not 0.0 <= s0 <= 1.0:
+            raise SessionError(f"{where}.s0: must be in [0, 1] (got {s0!r})")
+        return tick, kind, (_path(value["path"], f"{where}.path"), s0)
+    raise SessionError(
+        f"{where}: kind must be 'push', 'params', 'inner' or 'start' (got {_short(kind)})"
+    )
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"non-finite number {name} is not allowed")
+
+
+def session_from_dict(data: Any) -> Session:
+    if not isinstance(data, dict):
+        raise SessionError("session: top level must be a JSON object")
+    if data.get("format") != FORMAT:
+        raise SessionError(f"format: must be {FORMAT!r} (got {_short(data.get('format'))})")
+    version = data.get("version")
+    if isinstance(version, int) and version not in VERSIONS:
+        raise SessionError(f"version: unsupported version {version} (supported: {list(VERSIONS)})")
+    try:
+        m = _SessionModel.model_validate(data)
+    except ValidationError as exc:
+        raise SessionError(_one_line(exc)) from None
+    events = [_event_from_json(i, e) for i, e in enumerate(m.events)]
+    ticks_in_segment = 0
+    elapsed = 0  # ticks before the current segment
+    for i, (tick, kind, _) in enumerate(events):
+        if tick < ticks_in_segment:
+            raise SessionError(f"events[{i}]: tick {tick} is before the previous event's")
+        if elapsed + tick > m.ticks:
+            raise SessionError(f"events[{i}]: tick {tick} is after the session's end")
+        ticks_in_segment = 0 if kind == "start" else tick
+        elapsed += tick if kind == "start" else 0
+    clients: dict[str, list[tuple[int, list[float]]]] = {}
+    for cid, items in m.clients.items():
+        out = []
+        for k, item in enumerate(items):
+            where = f"clients.{cid}[{k}]"
+            if len(item) != 2 or not isinstance(item[1], list) or len(item[1]) != 3:
+                raise SessionError(f"{where}: must be [tick, [fx, fy, fz]]")
+            out.append((int(_number(item[0], where)), [_number(x, where) for x in item[1]]))
+        clients[cid] = out
+    if m.dt != 0.001:
+        raise SessionError(f"dt: must be 0.001 (the 1 kHz tick; got {m.dt!r})")
+    for i, p in enumerate(m.pushes):
+        if p.end_s <= p.start_s:
+            raise SessionError(f"pushes.{i}.end_s: must be > start_s")
+    return Session(
+        name=m.name,
+        description=m.description,
+        created=m.created,
+        scenario=m.scenario,
+        path=_path(m.path, "path"),
+        s0=float(m.s0),
+        seed=int(m.seed),
+        realism=realism_from_dict(m.realism),
+        inner=m.inner,
+        params=params_from_dict(m.params),
+        pushes=[Push(**p.model_dump()) for p in m.pushes],
+        dt=float(m.dt),
+        ticks=int(m.ticks),
+        events=events,
+        clients=clients,
+    )
+
+
+def parse_session(data: str | bytes, source: str = "<session>") -> Session:
+    """Parse session-file text or bytes."""
+    if isinstance(data, (bytes, bytearray)):
+        if len(data) > MAX_BYTES:
+            raise SessionError(f"{source}: file too large (> {MAX_BYTES} bytes)")
+        try:
+            data = bytes(data).decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise SessionError(f"{source}: not UTF-8 text (byte {exc.start})") from None
+    try:
+        raw = json.loads(data, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise SessionError(
+            f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
+        ) from None
+    except (ValueError, RecursionError) as exc:
+        raise SessionError(f"{source}: invalid JSON: {exc}") from None
+    return session_from_dict(raw)
+
+
+def load_session(file: str | os.PathLike[str]) -> Session:
+    try:
+        with open(file, "rb") as fh:
+            data = fh.read(MAX_BYTES + 1)
+    except OSError as exc:
+        raise SessionError(f"{os.fspath(file)}: cannot read ({exc.strerror})") from None
+    return parse_session(data, os.fspath(file))
+
+
+def save_session(session: Session, file: str | os.PathLike[str]) -> None:
+    """Atomic write (temp file in the same directory, fsync, os.replace)."""
+    text = session.to_json()
+    session_from_dict(json.loads(text))  # never write what we could not load
+    target = os.fspath(file)
+    directory = os.path.dirname(os.path.abspath(target))
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".session.json")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def sniff_format(file: str | os.PathLike[str]) -> str | None:
+    """The ``format`` field of a JSON file, or None (not a file, not JSON, no format)."""
+    try:
+        p = FsPath(file)
+        if not p.is_file() or p.stat().st_size > MAX_BYTES:
+            return None
+        raw = json.loads(p.read_bytes().decode("utf-8-sig"))
+    except (OSError, ValueError, RecursionError):
+        return None
+    fmt = raw.get("format") if isinstance(raw, dict) else None
+    return fmt if isinstance(fmt, str) else None
+
+
+def is_session_file(file: str | os.PathLike[str]) -> bool:
+    return sniff_format(file) == FORMAT
+
+
+# ----------------------------------------------------------------------------- recording
+class SessionRecording:
+    """Records the inputs of a live :class:`Simulation` (see the module docstring)."""
+
+    def __init__(self) -> None:
+        self.sim: Simulation | None = None
+        self._meta: dict[str, Any] = {}
+        self._clients: dict[str, list[tuple[int, list[float]]]] = {}
+        self._per_client = False
+
+    @property
+    def recording(self) -> bool:
+        return self.sim is not None
+
+    def start(
+        self,
+        sim: Simulation,
+        scenario_name: str = "session",
+        per_client: bool = False,
+        *,
+        s0: float | None = None,
+        name: str | None = None,
+        description: str = "",
+    ) -> None:
+        """Restart ``sim`` at ``s0`` (default: its current path parameter) and record."""
+        if self.sim is not None:
+            raise SessionError("recording: already recording; stop() first")
+        ctrl = sim.controller
+        s_start = float(ctrl.outer.s if s0 is None else s0)
+        s_start = min(max(s_start, 0.0), 1.0)
+        live_params, live_inner = ctrl.params, ctrl.inner_name
+        held = sim.extra_push.copy()
+        sim.input_log = None
+        _restart(sim, sim.path, s_start)
+        sim.input_log = []
+        if live_params != sim.config.params:
+            sim.apply_params(live_params)
+        if live_inner != sim.config.inner:
+            sim.switch_inner(live_inner)
+        if held.any():
+            sim.input_log.append((0, "push", held))
+        self.sim = sim
+        self._per_client = per_client
+        self._clients = {}
+        self._meta = {
+            "name": name or scenario_name or "session",
+            "scenario": scenario_name,
+            "description": description,
+            "path": sim.path,
+            "s0": s_start,
+            "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "schedule": list(sim.schedule.pushes),
+        }
+
+    def note_client_push(self, client_id: str, tick: int, f: Any) -> None:
+        """Optional metadata: one client's push (the replay uses the summed "push" events)."""
+        if self.sim is None or not self._per_client:
+            return
+        vec = [float(x) for x in np.asarray(f, dtype=float).reshape(3)]
+        self._clients.setdefault(str(client_id)[:100], []).append((int(tick), vec))
+
+    def stop(self) -> Session:
+        """Stop recording; the sim keeps running unrecorded."""
+        sim = self.sim
+        if sim is None:
+            raise SessionError("recording: not recording")
+        log = list(sim.input_log or [])
+        sim.input_log = None
+        self.sim = None
+        ticks = sim.ticks + sum(t for t, kind, _ in log if kind == "start")
+        cfg = sim.config
+        meta = self._meta
+        return Session(
+            name=meta["name"],
+            description=meta["description"],
+            created=meta["created"],
+            scenario=meta["scenario"],
+            path=meta["path"],
+            s0=meta["s0"],
+            seed=cfg.seed,
+            realism=cfg.realism,
+            inner=cfg.inner,
+            params=cfg.params,
+            pushes=meta["schedule"],
+            dt=sim.dt,
+            ticks=ticks,
+            events=[(int(t), k, v.copy() if k == "push" else v) for t, k, v in log],
+            clients=dict(self._clients),
+        )
+
+
+def _restart(sim: Simulation, path: Path, s0: float) -> None:
+    sim.start(path, s0)
+
+
+# ----------------------------------------------------------------------------- replay
+@dataclass
+class ReplaySegment:
+    first_row: int  # index into ReplayResult.rows
+    path: Path
+    s0: float
+
+
+@dataclass
+class ReplayResult:
+    """Like :class:`app.runner.RunResult`: rows (N, len(COLUMNS)), summary, the simulation."""
+
+    session: Session
+    config: SimConfig
+    rows: np.ndarray
+    segments: list[ReplaySegment]
+    summary: dict[str, Any]
+    sim: Simulation
+
+    def write_csv(self, file: str | os.PathLike[str]) -> None:
+        _write_rows_csv(self.rows, file)
+
+
+def _write_rows_csv(rows: np.ndarray, file: Any) -> None:
+    rec = Recorder(1)
+    rec.buf, rec.n = rows, len(rows)
+    rec.write_csv(file)
+
+
+def replay(session: Session, progress=None) -> ReplayResult:  # type: ignore[no-untyped-def]
+    """Re-run the session; returns every logged row (see the module docstring)."""
+    schedule = ForceSchedule(session.pushes, session.seed)
+    sim = Simulation(
+        session.path, session.config, schedule, record=True, capacity=session.ticks + 1
+    )
+    _restart(sim, session.path, session.s0)
+    events = session.events
+    n_events = len(events)
+    chunks: list[np.ndarray] = []
+    segments = [ReplaySegment(0, session.path, session.s0)]
+    n_rows = 0
+    k = 0
+    assert sim.recorder is not None
+    for i in range(session.ticks):
+        while k < n_events and events[k][0] == sim.ticks:
+            _, kind, value = events[k]
+            if kind == "start":
+                chunks.append(sim.recorder.rows.copy())
+                n_rows += len(chunks[-1])
+                segments.append(ReplaySegment(n_rows, value[0], float(value[1])))
+            _apply(sim, kind, value)
+            k += 1
+        if k < n_events and events[k][0] < sim.ticks:
+            raise SessionError(f"events[{k}]: tick {events[k][0]} was missed (out of order)")
+        sim.tick()
+        if i % 100 == 0:
+            sim.plant.check()
+            if progress is not None:
+                progress(i, session.ticks)
+    sim.plant.check()
+    chunks.append(sim.recorder.rows.copy())
+    rows = np.concatenate(chunks) if len(chunks) > 1 else chunks[0]
+    result = ReplayResult(session, session.config, rows, segments, {}, sim)
+    result.summary = replay_summary(result)
+    return result
+
+
+def _apply(sim: Simulation, kind: str, value: Any) -> None:
+    if kind == "push":
+        sim.extra_push = value
+    elif kind == "params":
+        sim.apply_params(value)
+    elif kind == "inner":
+        sim.switch_inner(value)
+    elif kind == "start":
+        path, s0 = value
+        sim.start(path, s0)
+    else:  # pragma: no cover - validated on load
+        raise SessionError(f"events: unknown kind {kind!r}")
+
+
+def replay_summary(result: ReplayResult) -> dict[str, Any]:
+    """summary.json of a replay: the last segment's metrics (as a live run's recorder holds)."""
+    from app.metrics import summarize
+
+    s = result.session
+    out: dict[str, Any] = {
+        "session": s.name,
+        "scenario": s.scenario,
+        "inner": s.inner,
+        "seed": s.seed,
+        "duration_s": s.duration_s,
+        "events": len(s.events),
+        "path": s.path.to_spec(),
+        "path_length_m": s.path.length,
+        "realism": s.realism.as_dict(),
+        "params": params_to_dict(s.params),
+    }
+    bounds = [seg.first_row for seg in result.segments] + [len(result.rows)]
+    per_segment = []
+    for seg, a, b in zip(result.segments, bounds[:-1], bounds[1:], strict=True):
+        if b - a >= 2:
+            per_segment.append(
+                {"first_row": a, "s0": seg.s0, **summarize(result.rows[a:b], seg.path, s.dt)}
+            )
+    if per_segment:
+        out.update({k: v for k, v in per_segment[-1].items() if k not in ("first_row", "s0")})
+    if len(result.segments) > 1:
+        out["segments"] = per_segment
+    return out
+
+
+def write_replay_outputs(result: ReplayResult, out_dir: FsPath, plots: bool = True) -> list:
+    """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    csv = out_dir / "trajectory.csv"
+    result.write_csv(csv)
+    summary = out_dir / "summary.json"
+    summary.write_text(json.dumps(_jsonable(result.summary), indent=2) + "\n")
+    written: list = [csv, summary]
+    if plots and len(result.rows) >= 2:
+        from app.plots import plot_run
+
+        last = result.segments[-1]
+        rows = result.rows[last.first_row :]
+        if len(rows) >= 2:
+            written += plot_run(rows, last.path, out_dir, result.session.name)
+    return written
+
+
+# ----------------------------------------------------------------------------- playback
+class SessionPlayback:
+    """Frames of a replayed session by time, for a scrubber (see :meth:`frame_at`)."""
+
+    def __init__(self, session: Session, rows: np.ndarray | None = None) -> None:
+        self.session = session
+        if rows is None:
+            result = replay(session)
+            rows, self.segments = result.rows, result.segments
+        else:
+            self.segments = [ReplaySegment(0, session.path, session.s0)]
+        self.rows = np.asarray(rows, dtype=float)
+        self.dt = session.dt
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.rows)
+
+    @property
+    def duration_s(self) -> float:
+        return self.n_frames * self.dt
+
+    def index_at(self, t: float) -> int:
+        """Row shown at session time t [s] (row i is the state after tick i + 1)."""
+        if not self.n_frames:
+            raise SessionError("playback: the session has no ticks")
+        if not math.isfinite(t):
+            raise SessionError(f"playback: t must be finite (got {t!r})")
+        return min(max(round(t / self.dt) - 1, 0), self.n_frames - 1)
+
+    def frame(self, i: int) -> dict[str, Any]:
+        r = self.rows[i]
+        mode = int(r[INDEX["mode"]])
+        return {
+            "index": int(i),
+            "t": (i + 1) * self.dt,  # session time [s]
+            "sim_t": float(r[INDEX["t"]]),  # simulation clock (restarts at each restart)
+            "qpos": r[INDEX["q1"] : INDEX["q6"] + 1].tolist(),  # plant joint angles [rad]
+            "qd": r[INDEX["qd1"] : INDEX["qd6"] + 1].tolist(),
+            "tcp": r[INDEX["x"] : INDEX["z"] + 1].tolist(),  # [m]
+            "r_d": r[INDEX["xd"] : INDEX["zd"] + 1].tolist(),  # [m]
+            "s": float(r[INDEX["s"]]),
+            "f_tnb": r[INDEX["ft"] : INDEX["fb"] + 1].tolist(),  # conditioned force [N]
+            "f_base": r[INDEX["fx"] : INDEX["fz"] + 1].tolist(),
+            "push": r[INDEX["hx"] : INDEX["hz"] + 1].tolist(),  # applied human force [N]
+            "v": float(r[INDEX["v"]]),  # [m/s]
+            "c": float(r[INDEX["c"]]),  # [N s/m]
+            "mode": mode,
+            "mode_name": Mode(mode).name.lower() if mode in Mode._value2member_map_ else "",
+            "segment": self._segment_of(i),
+        }
+
+    def frame_at(self, t: float) -> dict[str, Any]:
+        """The frame at session time t [s] (clamped to [dt, duration])."""
+        return self.frame(self.index_at(t))
+
+    def _segment_of(self, i: int) -> int:
+        seg = 0
+        for k, s in enumerate(self.segments):
+            if s.first_row <= i:
+                seg = k
+        return seg
+
+    def markers(self) -> list[dict[str, Any]]:
+        """Event times on the session timeline: [{"t", "tick", "kind"}] (t in session time)."""
+        out = []
+        base = 0
+        for tick, kind, _ in self.session.events:
+            out.append({"t": (base + tick) * self.dt, "tick": base + tick, "kind": kind})
+            if kind == "start":
+                base += tick
+        return out
+
+    def write_csv(self, file: str | os.PathLike[str]) -> None:
+        _write_rows_csv(self.rows, file)
+
+    def csv_bytes(self) -> bytes:
+        """trajectory.csv for a download."""
+        buf = io.StringIO()
+        fmt = ["%.9g"] * self.rows.shape[1]
+        fmt[INDEX["mode"]] = "%d"
+        np.savetxt(buf, self.rows, delimiter=",", header=",".join(COLUMNS), comments="", fmt=fmt)
+        return buf.getvalue().encode("utf-8")
