@@ -52,13 +52,11 @@ keys take their defaults, unknown keys are refused). Every problem raises
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import io
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path as FsPath
@@ -70,9 +68,11 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from app.forces import ForceSchedule, Push
 from app.realism import Realism, RealismError
 from app.recorder import COLUMNS, INDEX, Recorder
+from app.scenario import PushModel
 from app.simulation import SimConfig, Simulation
 from controllers import INNER_LOOPS, ControllerConfigError, ControllerParams, Mode
 from paths import BUILTIN_PATHS, Path, PathFileError, path_from_spec
+from paths.atomic import atomic_write_text
 
 FORMAT = "guidesim-session"
 VERSIONS = (1,)
@@ -279,17 +279,6 @@ def _event_to_json(event: tuple[int, str, Any]) -> list[Any]:
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 
 
-class _PushModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    start_s: Finite = Field(ge=0)
-    end_s: Finite = Field(ge=0)
-    direction: tuple[Finite, Finite, Finite]
-    magnitude_n: Finite = Field(ge=0, le=2000)
-    frame: Literal["base", "tnb"] = "base"
-    ramp_s: Finite = Field(default=0.3, ge=0, le=60)
-    tremor_n: Finite = Field(default=0.0, ge=0, le=200)
-
-
 class _SessionModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
     format: Literal["guidesim-session"]
@@ -304,7 +293,7 @@ class _SessionModel(BaseModel):
     realism: dict[str, Any] = Field(default_factory=dict)
     inner: Literal[INNER_LOOPS] = "smc"  # type: ignore[valid-type]
     params: dict[str, Any] = Field(default_factory=dict)
-    pushes: list[_PushModel] = Field(default_factory=list, max_length=1000)
+    pushes: list[PushModel] = Field(default_factory=list, max_length=1000)
     dt: Finite = 0.001
     ticks: int = Field(ge=0, le=MAX_TICKS)
     duration_s: Finite | None = None
@@ -456,19 +445,7 @@ def save_session(session: Session, file: str | os.PathLike[str]) -> None:
     """Atomic write (temp file in the same directory, fsync, os.replace)."""
     text = session.to_json()
     session_from_dict(json.loads(text))  # never write what we could not load
-    target = os.fspath(file)
-    directory = os.path.dirname(os.path.abspath(target))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".session.json")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    atomic_write_text(file, text, suffix=".session.json")
 
 
 def sniff_format(file: str | os.PathLike[str]) -> str | None:

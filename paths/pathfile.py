@@ -13,16 +13,15 @@ message naming the offending field (e.g. ``"params.radius: must be > 0
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
-import tempfile
 from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ._validate import MAX_POINTS
+from .atomic import atomic_write_text
 from .base import Path
 from .circle import Circle
 from .errors import PathError, PathFileError
@@ -235,25 +234,4 @@ def save_path(path: Path, file_path: str | os.PathLike[str]) -> None:
     except (TypeError, ValueError) as err:
         raise PathFileError(f"document: cannot serialise path: {err}") from None
     path_from_spec(json.loads(text))  # never write a file we could not load
-    target = os.fspath(file_path)
-    directory = os.path.dirname(os.path.abspath(target))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".path.json")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    try:  # make the rename durable (best effort, POSIX only)
-        dir_fd = os.open(directory, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        with contextlib.suppress(OSError):
-            os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
+    atomic_write_text(file_path, text, suffix=".path.json")
