@@ -73,6 +73,7 @@ from dataclasses import dataclass
 from pathlib import Path as FsPath
 from typing import Any
 
+from app.text import UserError
 from paths import BUILTIN_PATHS, MAX_FILE_BYTES, Path, PathFileError, parse_path_json, save_path
 from paths.pathfile import path_from_spec
 
@@ -92,11 +93,8 @@ _PROCESS_LOCK = threading.Lock()  # used only where fcntl is unavailable
 
 
 # ----------------------------------------------------------------------------- errors
-class LibraryError(ValueError):
+class LibraryError(UserError):
     """A path-library operation was refused; the message is one line naming the problem."""
-
-    def __init__(self, message: str) -> None:
-        super().__init__(" ".join(str(message).split()))
 
 
 class LibraryNameError(LibraryError):

@@ -70,6 +70,7 @@ from app.realism import Realism, RealismError
 from app.recorder import COLUMNS, INDEX, Recorder
 from app.scenario import PushModel
 from app.simulation import SimConfig, Simulation
+from app.text import UserError
 from controllers import INNER_LOOPS, ControllerConfigError, ControllerParams, Mode
 from paths import BUILTIN_PATHS, Path, PathFileError, path_from_spec
 from paths.atomic import atomic_write_text
@@ -81,11 +82,8 @@ MAX_EVENTS = 1_000_000
 MAX_TICKS = 3_600_000  # one hour at 1 kHz
 
 
-class SessionError(ValueError):
+class SessionError(UserError):
     """A session file or recording is invalid; the message is one line naming the problem."""
-
-    def __init__(self, message: str) -> None:
-        super().__init__(" ".join(str(message).split()))
 
 
 # ----------------------------------------------------------------------------- params
