@@ -8,6 +8,7 @@ from app.realism import RealismError
 from app.scenario import ScenarioError
 from app.session import SessionError
 from app.settings import SettingError
+from app.simulation import ApproachError
 from controllers import ControllerConfigError
 from controllers.ik import IKError
 from paths import PathError, PathFileError
@@ -21,6 +22,7 @@ USER_ERRORS: tuple[type[BaseException], ...] = (
     PathError,
     IKError,
     PlantDivergedError,
+    ApproachError,
     LibraryError,
     SessionError,
     OSError,

@@ -123,6 +123,26 @@ class Plant:
             msg = f"MuJoCo reported an unstable acceleration at t={self.time:.3f} s"
             raise PlantDivergedError(msg)
 
+    def contacts_at(self, q: np.ndarray) -> list[str]:
+        """Contacts the arm would have at joint angles q (6,) (a scratch state; the running
+        simulation is untouched): "geom1/geom2" (or body names) for each."""
+        m = self.model
+        if not hasattr(self, "_scratch"):
+            self._scratch = mujoco.MjData(m)
+        d = self._scratch
+        d.qpos[:6] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        out = []
+        for c in d.contact[: d.ncon]:
+            names = []
+            for g in (c.geom1, c.geom2):
+                name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g)
+                body = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, m.geom_bodyid[g])
+                names.append(name or body or f"geom{g}")
+            out.append("/".join(names))
+        return out
+
     # -- truth, for logging only -----------------------------------------------------------
     @property
     def q_true(self) -> np.ndarray:

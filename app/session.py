@@ -187,7 +187,7 @@ class Session:
 
     ``events`` is a list of ``(tick, kind, value)`` with value types as in
     :attr:`Simulation.input_log`: "push" → ndarray (3,) [N] world frame, "params" →
-    ControllerParams, "inner" → str, "start" → (Path, s0).
+    ControllerParams, "inner" → str, "start" → (Path, s0), "approach" → (Path, s0).
     """
 
     name: str
@@ -265,7 +265,7 @@ def _event_to_json(event: tuple[int, str, Any]) -> list[Any]:
         v = params_to_dict(value)
     elif kind == "inner":
         v = str(value)
-    elif kind == "start":
+    elif kind in ("start", "approach"):
         path, s0 = value
         v = {"path": path.to_spec(), "s0": float(s0)}
     else:
@@ -339,15 +339,16 @@ def _event_from_json(i: int, raw: list[Any]) -> tuple[int, str, Any]:
                 f"{where}: inner must be one of {', '.join(INNER_LOOPS)} (got {_short(value)})"
             )
         return tick, kind, value
-    if kind == "start":
+    if kind in ("start", "approach"):
         if not isinstance(value, dict) or set(value) != {"path", "s0"}:
-            raise SessionError(f"{where}: start needs {{'path': ..., 's0': ...}}")
+            raise SessionError(f"{where}: {kind} needs {{'path': ..., 's0': ...}}")
         s0 = _number(value["s0"], f"{where}.s0")
         if not 0.0 <= s0 <= 1.0:
             raise SessionError(f"{where}.s0: must be in [0, 1] (got {s0!r})")
         return tick, kind, (_path(value["path"], f"{where}.path"), s0)
     raise SessionError(
-        f"{where}: kind must be 'push', 'params', 'inner' or 'start' (got {_short(kind)})"
+        f"{where}: kind must be 'push', 'params', 'inner', 'start' or 'approach' "
+        f"(got {_short(kind)})"
     )
 
 
@@ -635,6 +636,9 @@ def _apply(sim: Simulation, kind: str, value: Any) -> None:
     elif kind == "start":
         path, s0 = value
         sim.start(path, s0)
+    elif kind == "approach":
+        path, s0 = value
+        sim.approach(path, s0)
     else:  # pragma: no cover - validated on load
         raise SessionError(f"events: unknown kind {kind!r}")
 

@@ -16,9 +16,11 @@ from app.forces import ForceSchedule
 from app.plant import Plant
 from app.realism import Realism
 from app.recorder import INDEX, Recorder, fill_row
+from app.text import UserError
 from assets import MODEL_XML, TOOL_BODY
 from controllers import ControllerParams, DualLoopController, NominalModel
 from controllers.ik import solve_ik
+from controllers.joint_move import JointMove
 from paths import Path
 
 
@@ -49,6 +51,10 @@ def tool_down_orientation(plant: Plant) -> np.ndarray:
     return plant.data.site_xmat[plant.tcp_id].reshape(3, 3).copy()
 
 
+class ApproachError(UserError):
+    """A path cannot be approached (unreachable start, or the move would collide)."""
+
+
 class Simulation:
     """A run of the cell; ``tick`` is the 1 kHz step."""
 
@@ -74,7 +80,7 @@ class Simulation:
         self.tool_mass, _ = self.model.payload([TOOL_BODY])
         # Inputs given between ticks, for recording sessions: (tick, kind, value) with kind
         # "push" (extra_push (3,) [N]), "params" (ControllerParams), "inner" (name),
-        # "start" ((path, s0)). None = not recording.
+        # "start" ((path, s0)), "approach" ((path, s0)). None = not recording.
         self.input_log: list[tuple[int, str, Any]] | None = None
         self.ticks = 0
         self.start(path)
@@ -106,6 +112,31 @@ class Simulation:
         self.ticks = 0
         if self.recorder is not None:
             self.recorder.n = 0
+
+    def approach(self, path: Path, s0: float = 0.0) -> float:
+        """Follow ``path`` from s0, moving there first on a smooth joint trajectory.
+
+        The move is checked for collisions (arm with itself and the floor) at 50 samples.
+        Returns its duration [s]; raises :class:`ApproachError` (one line) if the start cannot
+        be reached or the move would collide. Recorded when recording.
+        """
+        ctrl = self.controller
+        q_now = self.plant.read_encoders()
+        q_goal = solve_ik(self.model, path.position(s0), self.R_hold, q_now)
+        move = JointMove(
+            q_now, q_goal, ctrl.params.recovery.move_speed, ctrl.params.recovery.move_accel
+        )
+        for t in np.linspace(0.0, move.duration, 50):
+            hits = self.plant.contacts_at(move.sample(float(t))[0])
+            if hits:
+                raise ApproachError(
+                    f"the move to the path start would collide ({hits[0]} at "
+                    f"{t:.1f} s of {move.duration:.1f} s)"
+                )
+        self._log_input("approach", (path, s0))
+        ctrl.begin_approach(path, q_goal, q_now, s0)
+        self.path = path
+        return move.duration
 
     @property
     def extra_push(self) -> np.ndarray:

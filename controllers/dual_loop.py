@@ -207,6 +207,7 @@ class DualLoopController:
     ) -> None:
         """Move in joint space from q to q_goal (the tool at r_p(s0)), then follow ``path``."""
         self.outer.set_path(path, s0)
+        self.reference.reset(q)
         self.supervisor.begin_move(q, q_goal, s0, "approaching")
         self.inner.reset(q, self.vel.dq, self.reference.target)
 

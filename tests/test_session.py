@@ -224,3 +224,32 @@ def test_cli_session_with_plots(recorded: tuple[Session, np.ndarray], tmp_path: 
     save_session(short, file)
     assert main(["run", str(file), "--out", str(tmp_path / "o")]) == 0
     assert any(p.suffix == ".png" for p in (tmp_path / "o").iterdir())
+
+
+def test_approach_to_a_new_path_records_and_replays_exactly(tmp_path):
+    """Apply a new path mid-session: the arm approaches it in joint space (mode 5), then
+    tracks it; the replay reproduces the rows exactly."""
+    from app.session import SessionRecording, load_session, replay, save_session
+    from app.simulation import Simulation
+    from controllers import Mode
+    from paths import Circle, paper_helix
+
+    sim = Simulation(paper_helix(), record=True)
+    rec = SessionRecording()
+    rec.start(sim, scenario_name="approach")
+    for _ in range(300):
+        sim.tick()
+    target = Circle(center=(0.30, 0.35, 0.25), radius=0.05)
+    duration = sim.approach(target, 0.0)
+    assert duration > 0.3
+    for _ in range(round((duration + 0.5) / 1e-3)):
+        sim.tick()
+    session = rec.stop()
+    modes = sim.recorder.rows[:, 28]
+    assert Mode.MOVING in modes and modes[-1] in (Mode.VIRTUAL, Mode.GOAL)
+    d = target.distance_to(sim.recorder.rows[-200:, 2:5])
+    assert d.max() < 0.2e-3  # tracking the new path
+    file = tmp_path / "s.json"
+    save_session(session, file)
+    again = replay(load_session(file))
+    np.testing.assert_array_equal(again.rows, sim.recorder.rows[: len(again.rows)])
