@@ -48,9 +48,11 @@ def run_scenario(
     scenario: Scenario,
     config: SimConfig,
     progress=None,  # type: ignore[no-untyped-def]
+    simulation_cls: type[Simulation] = Simulation,
 ) -> RunResult:
+    """Run headless; ``simulation_cls`` lets a study swap a part (e.g. the admittance law)."""
     n = round(scenario.duration_s / 0.001) + 1
-    sim = Simulation(scenario.path, config, scenario.schedule(config.seed), capacity=n)
+    sim = simulation_cls(scenario.path, config, scenario.schedule(config.seed), capacity=n)
     wall0 = time.perf_counter()
     sim.run(scenario.duration_s, progress)
     wall = time.perf_counter() - wall0

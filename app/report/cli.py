@@ -1,0 +1,40 @@
+"""``guidesim report --out DIR [--quick] [--seed N] [--jobs N]``."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path as FsPath
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from app.report.build import build_report
+
+    out = FsPath(args.out)
+    res = build_report(out, quick=args.quick, seed=args.seed, jobs=args.jobs)
+    failed = [k for k, r in res["results"].items() if not r.ok]
+    note = f", {len(failed)} run(s) failed (reported)" if failed else ""
+    print(
+        f"report{' (quick)' if args.quick else ''}: {len(res['results'])} runs, "
+        f"{len(res['figures'])} figures in {res['wall_s']:.1f} s{note} -> {res['md']}, "
+        f"{res['html']}"
+    )
+    return 0
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add the ``report`` subcommand to the ``guidesim`` parser's subparsers."""
+    r = sub.add_parser(
+        "report",
+        help="run the paper's experiments and comparisons; write report.md/.html + figures",
+    )
+    r.add_argument("--out", required=True, help="output directory")
+    r.add_argument("--quick", action="store_true", help="time- and length-scaled runs (CI, < 60 s)")
+    r.add_argument("--seed", type=int, default=0, help="noise and mismatch seed of every run")
+    r.add_argument(
+        "--jobs",
+        type=int,
+        default=min(2, os.cpu_count() or 1),
+        help="parallel worker processes (default: 2, or 1 on a single core)",
+    )
+    r.set_defaults(func=cmd_report)

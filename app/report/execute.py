@@ -1,0 +1,91 @@
+"""Run a report's experiments, two at a time by default (one per core), in worker processes.
+
+Each worker does what ``guidesim run`` does — :func:`app.runner.make_config` then
+:func:`app.runner.run_scenario` — and sends back the summary, the report's extra measures
+(:mod:`app.report.measures`) and, only where a figure needs it, the logged rows.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from app.report.experiments import Experiment
+from app.report.progress import Progress
+
+
+@dataclass
+class ExperimentResult:
+    exp: Experiment
+    summary: dict[str, Any] | None  # None if the run failed
+    extras: dict[str, Any] = field(default_factory=dict)
+    rows: np.ndarray | None = None
+    error: str | None = None  # e.g. "PlantDivergedError: ..." if the run failed
+    wall_s: float = 0.0  # worker wall time including set-up [s]
+
+    @property
+    def ok(self) -> bool:
+        return self.summary is not None
+
+
+def run_experiment(exp: Experiment) -> ExperimentResult:
+    """One run, exactly as ``guidesim run`` would do it (plus the report's measures)."""
+    from app.errors import USER_ERRORS
+    from app.report.fixed_mass import FixedMassSimulation
+    from app.report.measures import extras
+    from app.report.scenarios import load_source
+    from app.runner import make_config, run_scenario
+    from app.simulation import Simulation
+    from controllers import ControllerError
+
+    failures: tuple[type[BaseException], ...] = (
+        *USER_ERRORS,
+        ControllerError,
+        np.linalg.LinAlgError,
+    )  # PlantDivergedError among them
+    wall0 = time.perf_counter()
+    scenario = load_source(exp.source)
+    try:
+        config = make_config(
+            scenario, inner=exp.inner, overrides=dict(exp.overrides), seed=exp.seed
+        )
+        sim_cls = FixedMassSimulation if exp.admittance == "fixed-mass" else Simulation
+        result = run_scenario(scenario, config, simulation_cls=sim_cls)
+    except failures as exc:
+        return ExperimentResult(
+            exp, None, error=f"{type(exc).__name__}: {exc}", wall_s=time.perf_counter() - wall0
+        )
+    summary = result.summary
+    more = extras(result.rows, scenario.path, summary, result.sim.dt)
+    rows = result.rows if exp.keep_rows else None
+    return ExperimentResult(exp, summary, more, rows, wall_s=time.perf_counter() - wall0)
+
+
+def run_all(
+    experiments: list[Experiment], jobs: int = 2, progress: Progress | None = None
+) -> dict[str, ExperimentResult]:
+    """Results by experiment key; ``jobs`` = 1 runs in this process."""
+    results: dict[str, ExperimentResult] = {}
+    costs = {e.key: e.cost for e in experiments}
+
+    def done(res: ExperimentResult) -> None:
+        results[res.exp.key] = res
+        if progress is not None:
+            note = res.error.split(":")[0] if res.error else ""
+            progress.advance(costs[res.exp.key], res.exp.key, res.wall_s, note)
+
+    if jobs <= 1:
+        for exp in experiments:
+            done(run_experiment(exp))
+        return results
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+        futures = [pool.submit(run_experiment, e) for e in experiments]
+        for fut in as_completed(futures):
+            done(fut.result())
+    return results

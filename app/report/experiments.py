@@ -1,0 +1,151 @@
+"""What a report runs: one :class:`Experiment` per closed-loop run, and the plan of them.
+
+Each experiment is exactly a ``guidesim run`` (same :func:`app.runner.make_config` and
+:func:`app.runner.run_scenario`), except the "fixed-mass" admittance variant, which
+``guidesim run`` does not offer (see :mod:`app.report.fixed_mass`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from app.realism import Realism
+from app.report.scenarios import scenario_source, source_name
+
+INNER_COMPARISON = ("smc", "pd-gravity", "computed-torque", "fosmc", "fosmc-bl")
+ROBUST_INNERS = ("smc", "computed-torque")
+CONSTANT_C = 750.0  # constant damping of the admittance comparison [N s/m] (mid-range)
+MASS_LEVELS_FULL = (0.0, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8)
+NOISE_LEVELS_FULL = (0.1, 0.5, 1.0, 2.0)
+MASS_LEVELS_QUICK = (0.05, 0.4)  # 0.05: the default run, shared
+NOISE_LEVELS_QUICK = (0.1, 2.0)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One run. ``source`` is a built-in scenario name or a scenario's JSON text."""
+
+    source: str
+    inner: str = "smc"
+    overrides: tuple[tuple[str, Any], ...] = ()
+    seed: int = 0
+    admittance: str = "paper"  # "paper" (eqs. 17-18, m/c fixed) or "fixed-mass"
+    keep_rows: bool = False
+
+    @property
+    def scenario_name(self) -> str:
+        return source_name(self.source)
+
+    @property
+    def key(self) -> str:
+        """Unique, file-name safe id, e.g. ``helix-cvf__smc__realism.mass_error=0.2``."""
+        parts = [self.scenario_name, self.inner]
+        parts += [f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in self.overrides]
+        if self.admittance != "paper":
+            parts.append(f"admittance-{self.admittance}")
+        if self.seed:
+            parts.append(f"seed{self.seed}")
+        return "__".join(parts)
+
+    @property
+    def cost(self) -> float:
+        """Rough cost: the simulated duration [s] (for scheduling and the progress bar)."""
+        from app.report.scenarios import load_source
+
+        return load_source(self.source).duration_s
+
+    def command(self, scenario_ref: str) -> str:
+        """The ``guidesim run`` command line that reproduces this run (None if none can)."""
+        sets = " ".join(f"--set {k}={v:g}" for k, v in self.overrides)
+        cmd = f"guidesim run {scenario_ref} --out OUT --inner {self.inner} --seed {self.seed}"
+        return f"{cmd} {sets}".rstrip()
+
+
+def _with(exp: Experiment, **kw: Any) -> Experiment:
+    return Experiment(**{**exp.__dict__, **kw})
+
+
+def _realism_override(key: str, value: float) -> tuple[tuple[str, Any], ...]:
+    """Nothing if ``value`` is the default (so the default run is shared, not repeated)."""
+    default = getattr(Realism(), key)
+    return () if value == default else ((f"realism.{key}", float(value)),)
+
+
+@dataclass
+class Plan:
+    """The experiments of a report, by role."""
+
+    quick: bool
+    seed: int
+    linear: Experiment
+    helix: dict[str, Experiment]  # "FM", "FAM", "CVF"
+    inner: dict[str, Experiment]  # inner-loop name -> run on helix CVF
+    admittance: dict[str, Experiment]  # variant label -> run on admittance-fam
+    mass: dict[tuple[str, float], Experiment]  # (inner, mass_error) -> run on helix CVF
+    noise: dict[tuple[str, float], Experiment]  # (inner, ft_noise_n) -> run on helix CVF
+    mass_levels: tuple[float, ...] = field(default=())
+    noise_levels: tuple[float, ...] = field(default=())
+
+    def unique(self) -> list[Experiment]:
+        """All distinct experiments, most expensive first."""
+        seen: dict[str, Experiment] = {}
+        groups = [
+            [self.linear],
+            self.helix.values(),
+            self.inner.values(),
+            self.admittance.values(),
+            self.mass.values(),
+            self.noise.values(),
+        ]
+        for group in groups:
+            for exp in group:
+                old = seen.get(exp.key)
+                if old is None or (exp.keep_rows and not old.keep_rows):
+                    seen[exp.key] = exp
+        return sorted(seen.values(), key=lambda e: -e.cost)
+
+
+def make_plan(quick: bool = False, seed: int = 0) -> Plan:
+    src = {name: scenario_source(name, quick) for name in ("linear", "helix-fm", "helix-fam")}
+    src["helix-cvf"] = scenario_source("helix-cvf", quick)
+    base = Experiment(source=src["helix-cvf"], seed=seed)
+    helix = {
+        "FM": Experiment(source=src["helix-fm"], seed=seed, keep_rows=True),
+        "FAM": Experiment(source=src["helix-fam"], seed=seed, keep_rows=True),
+        "CVF": _with(base, keep_rows=True),
+    }
+    inner = {name: _with(base, inner=name, keep_rows=True) for name in INNER_COMPARISON}
+    fam = Experiment(source=scenario_source("admittance-fam", quick), seed=seed, keep_rows=True)
+    c = CONSTANT_C
+    admittance = {
+        "constant damping": _with(
+            fam, overrides=(("admittance.c_min", c), ("admittance.c_max", c))
+        ),
+        "adaptive damping, fixed mass": _with(fam, admittance="fixed-mass"),
+        "adaptive damping, fixed m/c (paper)": fam,
+    }
+    mass_levels = MASS_LEVELS_QUICK if quick else MASS_LEVELS_FULL
+    noise_levels = NOISE_LEVELS_QUICK if quick else NOISE_LEVELS_FULL
+    mass = {
+        (i, m): _with(base, inner=i, overrides=_realism_override("mass_error", m))
+        for i in ROBUST_INNERS
+        for m in mass_levels
+    }
+    noise = {
+        (i, n): _with(base, inner=i, overrides=_realism_override("ft_noise_n", n))
+        for i in ROBUST_INNERS
+        for n in noise_levels
+    }
+    return Plan(
+        quick=quick,
+        seed=seed,
+        linear=Experiment(source=src["linear"], seed=seed, keep_rows=True),
+        helix=helix,
+        inner=inner,
+        admittance=admittance,
+        mass=mass,
+        noise=noise,
+        mass_levels=mass_levels,
+        noise_levels=noise_levels,
+    )

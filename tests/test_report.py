@@ -1,0 +1,232 @@
+"""Tests of ``guidesim report`` (app/report): tables from summaries, figures, quick run."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import struct
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.cli import main as guidesim
+from app.report import tables
+from app.report.execute import ExperimentResult, run_experiment
+from app.report.experiments import Experiment, make_plan
+from app.report.figcommon import DPI
+from app.report.fixed_mass import FixedMassAdmittance
+from app.report.markdown_html import to_html
+from app.report.measures import hf_rms
+from app.report.scenarios import load_source, quick_variant_text
+from controllers import AdaptiveAdmittance, AdmittanceParams
+
+WALL_CLOCK = ("wall_s", "us_per_tick")
+
+
+def png_size(file: Path) -> tuple[int, int]:
+    """(width, height) from a PNG's IHDR chunk."""
+    head = file.read_bytes()[:24]
+    assert head[:8] == b"\x89PNG\r\n\x1a\n", f"{file} is not a PNG"
+    assert head[12:16] == b"IHDR"
+    return struct.unpack(">II", head[16:24])
+
+
+def _short_scenario(tmp_path: Path, seconds: float = 1.5) -> tuple[Path, str]:
+    data = json.loads(quick_variant_text("helix-cvf"))
+    data["name"] = "report-test-short"
+    data["duration_s"] = seconds
+    data["pushes"] = [
+        {
+            "start_s": 0.4,
+            "end_s": 1.2,
+            "frame": "tnb",
+            "direction": [-1, 0.1, 0.0],
+            "magnitude_n": 30,
+            "ramp_s": 0.2,
+            "tremor_n": 0.5,
+        }
+    ]
+    text = json.dumps(data)
+    file = tmp_path / "short.json"
+    file.write_text(text)
+    return file, text
+
+
+def _without_wall_clock(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k not in WALL_CLOCK}
+
+
+def test_report_row_equals_guidesim_run_summary(tmp_path: Path) -> None:
+    file, text = _short_scenario(tmp_path)
+    out = tmp_path / "run"
+    assert (
+        guidesim(
+            [
+                "run",
+                str(file),
+                "--out",
+                str(out),
+                "--no-plots",
+                "--seed",
+                "3",
+                "--inner",
+                "computed-torque",
+            ]
+        )
+        == 0
+    )
+    cli_summary = json.loads((out / "summary.json").read_text())
+    res = run_experiment(Experiment(source=text, inner="computed-torque", seed=3))
+    assert res.ok, res.error
+    ours = json.loads(json.dumps(res.summary))
+    assert _without_wall_clock(ours) == _without_wall_clock(cli_summary)
+    # the table row the report prints is the row of guidesim run's summary.json
+    from_cli = ExperimentResult(res.exp, cli_summary, res.extras)
+    assert tables.inner_table({"ct": res}) == tables.inner_table({"ct": from_cli})
+    row = tables.tracking_cells(cli_summary)
+    assert row[0] == tables.num(cli_summary["rmse_path_mm"])
+    assert f"| `ct` | {' | '.join(row)} |" in tables.inner_table({"ct": res})
+
+
+def test_table2_and_table3_cells_come_from_summaries() -> None:
+    s = {"rmse_joint_mrad": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6], "rmse_cart_mm": [0.01, 0.02, 0.03]}
+    t2 = tables.table2(s)
+    assert "| 1 | 0.4102 | 0.1 | x | 0.3458 | 0.01 |" in t2
+    assert "| 6 | 2.009 | 0.6 |  |  |  |" in t2
+    exp = Experiment(source="helix-fm")
+    base = {"reached_goal_s": 1.0, "final_s": 1.0, "max_path_error_mm": 0.1}
+    helix = {
+        case: ExperimentResult(exp, {**base, "rmse_path_mm": r})
+        for case, r in (("FM", 0.02), ("FAM", 0.05), ("CVF", 0.2))
+    }
+    t3 = tables.table3(helix)
+    assert "| FM vs FAM | 0.021 | 0.03 | yes |" in t3
+    assert "| FM vs CVF | 0.038 | 0.18 | no |" in t3
+
+
+def test_status_flags_failures() -> None:
+    exp = Experiment(source="helix-fm")
+    ok = {"reached_goal_s": 5.0, "final_s": 1.0, "rmse_path_mm": 0.5}
+    assert tables.status(ExperimentResult(exp, ok)) == "ok"
+    assert "goal not reached" in tables.status(
+        ExperimentResult(exp, {**ok, "reached_goal_s": None, "final_s": 0.9})
+    )
+    assert "RMSE > 1 mm" in tables.status(ExperimentResult(exp, {**ok, "rmse_path_mm": 2.0}))
+    failed = ExperimentResult(exp, None, error="PlantDivergedError: boom")
+    assert "PlantDivergedError" in tables.status(failed)
+
+
+def test_hf_rms_parseval() -> None:
+    dt = 0.001
+    t = np.arange(4000) * dt
+    x = 3.0 * np.sin(2 * math.pi * 120 * t) + 5.0 * np.sin(2 * math.pi * 7 * t) + 2.0
+    assert hf_rms(x, dt, 50.0)[0] == pytest.approx(3.0 / math.sqrt(2), rel=1e-6)
+    assert hf_rms(x, dt, 200.0)[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_fixed_mass_admittance_keeps_mass_not_time_constant() -> None:
+    p = AdmittanceParams()
+    fixed = FixedMassAdmittance(p)
+    paper = AdaptiveAdmittance(p)
+    assert fixed.mass_kg == pytest.approx(p.tau * p.c_max)
+    for _ in range(30):  # strong push: c -> c_min, fixed mass responds 4x slower
+        fixed.step(80.0, 0.001)
+        paper.step(80.0, 0.001)
+    assert fixed.time_constant() == pytest.approx(p.tau * p.c_max / p.c_min)
+    assert 0 < fixed.v < paper.v
+    for _ in range(3000):
+        fixed.step(80.0, 0.001)
+    assert fixed.v == pytest.approx(80.0 / p.c_min, rel=1e-6)  # same DC gain 1/c
+
+
+def test_fixed_mass_runs_use_the_variant(tmp_path: Path) -> None:
+    from app.report.fixed_mass import FixedMassSimulation
+    from app.runner import make_config, run_scenario
+
+    _, text = _short_scenario(tmp_path, seconds=0.3)
+    scenario = load_source(text)
+    res = run_scenario(scenario, make_config(scenario), simulation_cls=FixedMassSimulation)
+    assert type(res.sim.controller.outer.admittance) is FixedMassAdmittance
+    res = run_scenario(scenario, make_config(scenario))
+    assert type(res.sim.controller.outer.admittance) is AdaptiveAdmittance
+
+
+def test_quick_variant_scales_time_and_length() -> None:
+    full = load_source("linear")
+    quick = load_source(quick_variant_text("linear"))
+    assert quick.duration_s == pytest.approx(full.duration_s / 2)
+    assert quick.path.length == pytest.approx(full.path.length / 2)
+    half = [[x / 2 for x in w] for w in full.spec.checks["regions"]]
+    quick_regions = np.array(quick.spec.checks["regions"])
+    assert quick_regions == pytest.approx(np.array(half))
+    helix = load_source(quick_variant_text("helix-fam"))
+    assert helix.path.turns == 1.0
+    assert helix.pushes[0].start_s == pytest.approx(0.25)
+
+
+def test_plan_shares_default_runs() -> None:
+    plan = make_plan(quick=True)
+    keys = [e.key for e in plan.unique()]
+    assert len(keys) == len(set(keys))
+    assert plan.noise[("smc", 0.1)].key == plan.inner["smc"].key == plan.helix["CVF"].key
+
+
+def test_markdown_to_html_subset(tmp_path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(1, 1))
+    fig.savefig(tmp_path / "a.png", dpi=20)
+    plt.close(fig)
+    md = (
+        "# Title\n\nSome **bold** and `code` <tag>.\n\n- one\n- two\n\n| a | b |\n|---|---|\n"
+        "| 1 | 2 |\n\n![cap](a.png)\n"
+    )
+    html = to_html(md, tmp_path)
+    assert "<h1>Title</h1>" in html
+    assert "<strong>bold</strong>" in html and "<code>code</code>" in html
+    assert "&lt;tag&gt;" in html
+    assert "<li>one</li><li>two</li>" in html
+    assert "<th>a</th>" in html and "<td>2</td>" in html
+    assert 'src="data:image/png;base64,' in html
+
+
+def test_quick_report_end_to_end(tmp_path: Path) -> None:
+    t0 = time.perf_counter()
+    assert guidesim(["report", "--out", str(tmp_path), "--quick"]) == 0
+    wall = time.perf_counter() - t0
+    md = (tmp_path / "report.md").read_text()
+    html = (tmp_path / "report.html").read_text()
+    # figures: referenced, present, non-empty PNGs of the size each figure is drawn at
+    refs = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
+    assert len(refs) >= 8
+    from app.report import fig_compare, fig_helix, fig_linear
+
+    sizes = {
+        "fig6_linear.png": fig_linear.SIZE_IN,
+        "fig7_helix_tnb.png": fig_helix.FIG7_IN,
+        "fig8_helix_3d_errors.png": fig_helix.FIG8_IN,
+        "fig9_helix_distance.png": fig_helix.FIG9_IN,
+        "inner_torques.png": fig_compare.TORQUES_IN,
+        "inner_spectra.png": fig_compare.SPECTRA_IN,
+        "admittance.png": fig_compare.ADMITTANCE_IN,
+        "robustness.png": fig_compare.ROBUST_IN,
+    }
+    assert set(sizes) <= set(refs)
+    for name, (w, h) in sizes.items():
+        file = tmp_path / name
+        assert file.stat().st_size > 10_000
+        assert png_size(file) == (round(w * DPI), round(h * DPI))
+    # self-contained HTML
+    assert html.count('src="data:image/png;base64,') == len(refs)
+    assert 'src="fig' not in html
+    # table rows are the runs' summaries
+    fm = json.loads((tmp_path / "runs" / "helix-fm-quick__smc" / "summary.json").read_text())
+    assert f"| FM | {' | '.join(tables.tracking_cells(fm))} | - |" in md
+    lin = json.loads((tmp_path / "runs" / "linear-quick__smc" / "summary.json").read_text())
+    assert f"| 3 | 2.944 | {tables.num(lin['rmse_joint_mrad'][2])} | z |" in md
+    assert "QUICK mode" in md
+    assert (tmp_path / "scenarios" / "helix-fm-quick.json").exists()
+    print(f"quick report: {wall:.1f} s")
