@@ -1,0 +1,191 @@
+"""The control panel: settings folders whose callbacks only enqueue commands.
+
+Each settings widget is keyed by its ``--set`` name. The sim thread validates every change
+(:func:`app.settings.apply_overrides`); a refused value shows a message and the widget is set
+back to the value still in force (:meth:`Panel.on_event`, called by the publisher).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import viser
+
+from app.scenario import BUILTIN_SCENARIOS
+from app.web import commands as cmd
+from app.web.engine import SimEngine
+from app.web.plots import top_speed_line
+from controllers import INNER_LOOPS
+
+# Presets of the paper's three modes (section 3.3). FM: the virtual force alone moves the
+# robot and hand forces are ignored (f_th raised out of reach); FAM: only the human moves
+# it; CVF: both.
+PRESETS: dict[str, dict[str, float]] = {
+    "FM": {"admittance.f_v": 40.0, "admittance.f_th": 1e4},
+    "FAM": {"admittance.f_v": 0.0, "admittance.f_th": 1.2},
+    "CVF": {"admittance.f_v": 40.0, "admittance.f_th": 1.2},
+}
+GAIN_KEYS = ("smc.lambda0", "smc.lambda1", "smc.c1", "smc.ks")
+
+
+def fmt(value: Any) -> Any:
+    """Widget form of a setting: tuples become comma-separated text."""
+    if isinstance(value, tuple):
+        return ", ".join(f"{v:g}" for v in value)
+    return value
+
+
+class Panel:
+    """All GUI folders; ``put`` enqueues a command for the sim thread."""
+
+    def __init__(self, server: viser.ViserServer, engine: SimEngine, put: Callable) -> None:
+        self.server = server
+        self.engine = engine
+        self.put = put
+        self.widgets: dict[str, viser.GuiInputHandle] = {}
+        gui = server.gui
+        self.message = gui.add_markdown("")
+        with gui.add_folder("Simulation"):
+            self._simulation(gui)
+        with gui.add_folder("Assistance"):
+            for name in PRESETS:
+                b = gui.add_button(f"Preset {name}")
+                b.on_click(self._preset(name))
+            self._number("admittance.f_v", "f_v [N]", step=1.0)
+            self._number("admittance.f_th", "f_th [N]", step=0.1)
+        with gui.add_folder("Admittance"):
+            self._slider("admittance.c_min", "c_min [N·s/m]", 50, 3000, 10)
+            self._slider("admittance.c_max", "c_max [N·s/m]", 100, 5000, 10)
+            self._number("admittance.tau", "m/c [s]", step=0.001)
+            self._number("admittance.f_bar", "f̄ [N]", step=1.0)
+            self._number("reference.k_pos", "K position [1/s]", step=1.0)
+            self.top_speed = gui.add_markdown("")
+        with gui.add_folder("Inner loop", expand_by_default=False):
+            inner = gui.add_dropdown("controller", INNER_LOOPS, initial_value=engine.inner)
+            self.inner = inner
+
+            @inner.on_update
+            def _(e: viser.GuiEvent) -> None:
+                if e.client is not None:
+                    put(cmd.SetInner(inner.value, e.client_id))
+
+            for key, label in zip(GAIN_KEYS, ("Λ₀", "Λ₁", "C₁", "K_s"), strict=True):
+                self._text(key, f"{label} (6 values)")
+            self._number("smc.dbar", "d̄ [rad/s²]", step=0.1)
+            self._number("smc.kappa", "κ [-]", step=0.01)
+        with gui.add_folder("Realism", expand_by_default=False):
+            self._number("realism.mass_error", "model mismatch [-]", step=0.01)
+            self._number("realism.ft_noise_n", "F/T noise [N rms]", step=0.05)
+        with gui.add_folder("Push"):
+            self._push(gui)
+        self._top_speed_text = ""
+        self.refresh_derived()
+
+    # -- widget factories ----------------------------------------------------------------
+    def _bind(self, key: str, handle: viser.GuiInputHandle) -> None:
+        self.widgets[key] = handle
+
+        @handle.on_update
+        def _(e: viser.GuiEvent) -> None:
+            if e.client is None:  # set by the server itself (a reset or a sync)
+                return
+            self.put(cmd.SetSettings({key: handle.value}, e.client_id))
+
+    def _number(self, key: str, label: str, step: float) -> None:
+        value = self.engine.setting_value(key)
+        self._bind(key, self.server.gui.add_number(label, initial_value=value, step=step))
+
+    def _slider(self, key: str, label: str, lo: float, hi: float, step: float) -> None:
+        value = self.engine.setting_value(key)
+        h = self.server.gui.add_slider(label, lo, hi, step, initial_value=value)
+        self._bind(key, h)
+
+    def _text(self, key: str, label: str) -> None:
+        self._bind(key, self.server.gui.add_text(label, fmt(self.engine.setting_value(key))))
+
+    def _preset(self, name: str) -> Callable[[viser.GuiEvent], None]:
+        def click(e: viser.GuiEvent) -> None:
+            self.put(cmd.SetSettings(dict(PRESETS[name]), e.client_id))
+
+        return click
+
+    def _simulation(self, gui: viser.GuiApi) -> None:
+        put = self.put
+        buttons: dict[str, Callable[[int | None], cmd.Command]] = {
+            "Play": lambda c: cmd.Play(c),
+            "Pause": lambda c: cmd.Pause(c),
+            "Step 20 ms": lambda c: cmd.Step(20, c),
+            "Reset to path start": lambda c: cmd.Reset(c),
+            "Play scripted demo": lambda c: cmd.PlayDemo(c),
+        }
+        for label, make in buttons.items():
+            gui.add_button(label).on_click(lambda e, make=make: put(make(e.client_id)))
+        speed = gui.add_slider("speed [× real time]", 0.1, 1.0, 0.05, initial_value=1.0)
+        self.speed = speed
+        speed.on_update(
+            lambda e: e.client is not None and put(cmd.SetSpeed(float(speed.value), e.client_id))
+        )
+        names = BUILTIN_SCENARIOS
+        initial = self.engine.scenario.name if self.engine.scenario.name in names else names[0]
+        scen = gui.add_dropdown("scenario", names, initial_value=initial)
+        self.scenario = scen
+        scen.on_update(
+            lambda e: e.client is not None and put(cmd.LoadScenario(scen.value, e.client_id))
+        )
+
+    def _push(self, gui: viser.GuiApi) -> None:
+        spring = self.engine.hands.settings
+        k = gui.add_number("spring k [N/m]", initial_value=spring.k_n_per_m, step=10.0)
+        fmax = gui.add_number("spring clamp [N]", initial_value=spring.f_max_n, step=1.0)
+        self.spring_k, self.spring_max = k, fmax
+
+        def spring_changed(e: viser.GuiEvent) -> None:
+            if e.client is not None:
+                self.put(cmd.SetSpring(float(k.value), float(fmax.value), e.client_id))
+
+        k.on_update(spring_changed)
+        fmax.on_update(spring_changed)
+        vec = gui.add_vector3("force [N]", initial_value=(20.0, 0.0, 0.0), step=1.0)
+        frame = gui.add_dropdown("frame", ("tnb", "base"), initial_value="tnb")
+        dur = gui.add_number("duration [s]", initial_value=2.0, step=0.5)
+        apply = gui.add_button("Apply force")
+        apply.on_click(
+            lambda e: self.put(
+                cmd.TimedForce(tuple(vec.value), float(dur.value), frame.value, e.client_id)
+            )
+        )
+
+    # -- events from the sim thread (publisher thread) ------------------------------------
+    def on_event(self, ev: cmd.Event) -> None:
+        if isinstance(ev, cmd.Refused):
+            self.message.content = f"⛔ **Refused:** {ev.message}"
+            for key in ev.keys:
+                if key in self.widgets:
+                    self.widgets[key].value = fmt(self.engine.setting_value(key))
+            if "spring" in ev.message:
+                s = self.engine.hands.settings
+                self.spring_k.value, self.spring_max.value = s.k_n_per_m, s.f_max_n
+            client = (
+                self.server.get_clients().get(ev.client_id) if ev.client_id is not None else None
+            )
+            if client is not None:
+                client.add_notification("Refused", ev.message, auto_close_seconds=6.0, color="red")
+        else:
+            self.message.content = ""
+            self.sync()
+
+    def sync(self) -> None:
+        """Bring every widget in line with the settings in force."""
+        for key, h in self.widgets.items():
+            h.value = fmt(self.engine.setting_value(key))
+        self.inner.value = self.engine.inner
+        if self.engine.scenario.name in BUILTIN_SCENARIOS:
+            self.scenario.value = self.engine.scenario.name
+
+    def refresh_derived(self) -> None:
+        a = self.engine.params.admittance
+        text = top_speed_line(a.f_bar, a.c_min)
+        if text != self._top_speed_text:
+            self.top_speed.content = text
+            self._top_speed_text = text

@@ -1,0 +1,94 @@
+"""The sim thread: applies queued commands between ticks and paces ticks to wall time.
+
+Sim time follows wall time × speed. When the thread falls behind (GC pause, a rebuild after
+a realism change, a busy machine) it catches up at most ``max_catchup`` ticks at once and
+drops the rest of the lag, so the robot never fast-forwards; the dropped time is counted.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from collections import deque
+
+from app.web import commands as cmd
+from app.web.engine import SimEngine
+
+SNAPSHOT_PERIOD_S = 0.004  # publish a snapshot at most every 4 ms of wall time
+
+
+class SimThread:
+    """Runs :class:`SimEngine` in a daemon thread; ``commands`` is its only input."""
+
+    def __init__(self, engine: SimEngine, max_catchup: int = 100) -> None:
+        self.engine = engine
+        self.commands: queue.SimpleQueue[cmd.Command] = queue.SimpleQueue()
+        self.max_catchup = int(max_catchup)
+        self.dropped_s = 0.0  # sim time skipped since start [s]
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="guidesim-sim", daemon=True)
+        self._window: deque[tuple[float, int, float]] = deque()  # (wall, ticks, busy_s)
+        self._busy_s = 0.0
+        self._ticks = 0
+
+    def put(self, command: cmd.Command) -> None:
+        self.commands.put(command)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def stop(self, timeout: float = 2.0) -> None:
+        self._stop.set()
+        self._thread.join(timeout)
+
+    @property
+    def alive(self) -> bool:
+        return self._thread.is_alive()
+
+    def _stats(self, now: float) -> tuple[float, float]:
+        """(real-time factor, µs per tick) over the last second."""
+        w = self._window
+        w.append((now, self._ticks, self._busy_s))
+        while len(w) > 2 and now - w[0][0] > 1.0:
+            w.popleft()
+        t0, n0, b0 = w[0]
+        span, n = now - t0, self._ticks - n0
+        rtf = n * self.engine.dt / span if span > 0 else 0.0
+        us = (self._busy_s - b0) / n * 1e6 if n else 0.0
+        return rtf, us
+
+    def _run(self) -> None:
+        eng = self.engine
+        clock = time.perf_counter
+        wall_ref, done, speed, was_playing = clock(), 0, eng.speed, eng.playing
+        last_snap = 0.0
+        while not self._stop.is_set():
+            eng.drain(self.commands)
+            now = clock()
+            if eng.playing != was_playing or eng.speed != speed:
+                wall_ref, done, speed, was_playing = now, 0, eng.speed, eng.playing
+            if eng.playing:
+                due = int((now - wall_ref) * speed / eng.dt) - done
+                if due > self.max_catchup:
+                    self.dropped_s += (due - self.max_catchup) * eng.dt
+                    done += due - self.max_catchup
+                    due = self.max_catchup
+                t0 = clock()
+                for _ in range(due):
+                    eng.tick()
+                t1 = clock()
+                self._busy_s += t1 - t0
+                self._ticks += due
+                done += due
+            if now - last_snap >= SNAPSHOT_PERIOD_S:
+                rtf, us = self._stats(now)
+                eng.snapshot(rtf if eng.playing else 0.0, us, self.dropped_s)
+                last_snap = now
+            if eng.playing:
+                next_due = wall_ref + (done + 1) * eng.dt / speed
+                delay = next_due - clock()
+                if delay > 0:
+                    time.sleep(min(delay, 0.002))
+            else:
+                time.sleep(0.005)

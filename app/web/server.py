@@ -1,0 +1,126 @@
+"""``guidesim serve``: the Viser server, the sim thread and the publisher thread wired up.
+
+The publisher runs at :data:`SCENE_HZ`: it reads the latest snapshot, updates the scene and
+every client's gizmo in one ``server.atomic()`` batch, and every :data:`PLOT_EVERY`-th frame
+the plots, status line and derived texts; it also turns the engine's outbox events into
+messages and widget resets. It never touches the simulation.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+import time
+
+import viser
+
+from app.scenario import Scenario
+from app.web.engine import SimEngine
+from app.web.gizmos import Gizmos
+from app.web.gui import Panel
+from app.web.pacer import SimThread
+from app.web.plots import Plots
+from app.web.scene import SceneView
+from app.web.snapshot import Snapshot
+
+SCENE_HZ = 40.0  # scene refresh rate target [Hz] (≥ 30 required)
+PLOT_EVERY = 4  # plots and status at SCENE_HZ / 4 = 10 Hz
+CAMERA_POSITION = (1.05, -0.55, 0.75)  # default view [m]
+CAMERA_LOOK_AT = (0.2, 0.4, 0.2)
+
+
+class WebApp:
+    """Everything behind ``guidesim serve``; :meth:`start` returns once it is listening."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        *,
+        host: str = "127.0.0.1",
+        port: int = 8080,
+        inner: str = "smc",
+        seed: int = 0,
+        env_map: bool = True,
+    ) -> None:
+        self.engine = SimEngine(scenario, inner=inner, seed=seed)
+        self.sim_thread = SimThread(self.engine)
+        self.server = viser.ViserServer(host=host, port=port, verbose=False)
+        self.server.gui.configure_theme(control_width="large")
+        self.server.on_client_connect(self._set_camera)
+        self.scene = SceneView(
+            self.server, self.engine.sim.plant.model, scenario.path, env_map=env_map
+        )
+        self.panel = Panel(self.server, self.engine, self.put)
+        self.plots = Plots(self.server)
+        self.gizmos = Gizmos(self.server, self.put, lambda: self.engine.last.tcp)
+        self._stop = threading.Event()
+        self._publisher = threading.Thread(target=self._publish, name="guidesim-pub", daemon=True)
+        self.frames = 0  # scene refreshes sent
+        self._path_of = scenario.path
+
+    @property
+    def url(self) -> str:
+        host = self.server.get_host()
+        return f"http://{'localhost' if host in ('127.0.0.1', '::1') else host}:{self.port}"
+
+    @property
+    def port(self) -> int:
+        return self.server.get_port()
+
+    def put(self, command) -> None:  # type: ignore[no-untyped-def]
+        """Enqueue a command for the sim thread (the only thing GUI callbacks do)."""
+        self.sim_thread.put(command)
+
+    def start(self) -> WebApp:
+        self.sim_thread.start()
+        self._publisher.start()
+        return self
+
+    def stop(self) -> None:
+        self._stop.set()
+        self.sim_thread.stop()
+        self._publisher.join(2.0)
+        self.server.stop()
+
+    @property
+    def snapshot(self) -> Snapshot:
+        return self.engine.last
+
+    def _set_camera(self, client: viser.ClientHandle) -> None:
+        client.camera.position = CAMERA_POSITION
+        client.camera.look_at = CAMERA_LOOK_AT
+        client.camera.up_direction = (0.0, 0.0, 1.0)
+
+    def _publish(self) -> None:
+        period = 1.0 / SCENE_HZ
+        next_t = time.perf_counter()
+        while not self._stop.is_set():
+            try:
+                self._publish_once()
+            except Exception as exc:  # a GUI hiccup must not kill the publisher
+                print(f"guidesim: publisher: {type(exc).__name__}: {exc}")
+            next_t += period
+            delay = next_t - time.perf_counter()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                next_t = time.perf_counter()
+
+    def _publish_once(self) -> None:
+        eng = self.engine
+        while True:
+            try:
+                self.panel.on_event(eng.outbox.get_nowait())
+            except queue.Empty:
+                break
+        snap = eng.last
+        if eng.scenario.path is not self._path_of:
+            self._path_of = eng.scenario.path
+            self.scene.set_path(self._path_of)
+        with self.server.atomic():
+            self.scene.update(snap, eng.history)
+            self.gizmos.update(snap)
+        if self.frames % PLOT_EVERY == 0:
+            self.plots.update(snap, eng.history)
+            self.panel.refresh_derived()
+        self.frames += 1
