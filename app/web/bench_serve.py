@@ -108,18 +108,18 @@ def run_bench_serve(clients: int = 5, seconds: float = 60.0, browsers: int = 0) 
             exe = find_chromium()
             for _ in range(browsers):
                 b = pw.chromium.launch(executable_path=exe, args=CHROMIUM_ARGS)
-                page = b.new_page(viewport=VIEWPORT)
+                page = b.new_page(viewport=VIEWPORT)  # type: ignore[arg-type]
                 page.goto(app.url)
                 pages.append(b)
         url = f"ws://127.0.0.1:{app.port}"
         ticks0, wall0, frames0 = 0, 0.0, 0
+        dropped0 = 0.0
 
         def mark() -> None:
             nonlocal ticks0, wall0, frames0, dropped0
             ticks0, wall0 = app.engine.total_ticks, time.perf_counter()
             frames0, dropped0 = app.frames, app.sim_thread.dropped_s
 
-        dropped0 = 0.0
         timer = threading.Timer(warmup, mark)
         timer.start()
         per_client = _run_light_clients(url, clients, seconds, warmup) if clients else []

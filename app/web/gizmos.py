@@ -36,7 +36,7 @@ class ClientGizmo:
             disable_rotations=True,
             disable_sliders=True,
             depth_test=False,
-            position=tuple(float(x) for x in tcp),
+            position=(float(tcp[0]), float(tcp[1]), float(tcp[2])),
         )
         self.label = client.scene.add_label("/hand/force", "0.0 N", position=(0.03, 0.03, 0.05))
         cid = client.client_id

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any, cast
+
 import numpy as np
 import viser
 
@@ -35,11 +37,14 @@ class Plots:
             for title, series in _PLOTS:
                 h = gui.add_uplot(
                     data=(empty,) * (len(series) + 1),
-                    series=(
-                        {"label": "t − now [s]"},
-                        *(
-                            {"label": lab, "stroke": color, "width": 1.5}
-                            for _, color, lab in series
+                    series=cast(
+                        Any,
+                        (
+                            {"label": "t − now [s]"},
+                            *(
+                                {"label": lab, "stroke": color, "width": 1.5}
+                                for _, color, lab in series
+                            ),
                         ),
                     ),
                     scales={"x": {"time": False, "auto": True}, "y": {"auto": True}},
