@@ -167,8 +167,7 @@ class DualLoopController:
         self._dr_d_prev = dr_d
         reference = self.reference
         target = reference.step(q, model.J, model.p_base_tcp, model.R_base_tcp, outer.r_d, dr_d, dt)
-        e = reference.e_pos
-        if sup.tracking_tick(float(np.sqrt(e @ e)), target.q, outer.s):
+        if sup.tracking_tick(reference.e_norm, target.q, outer.s):
             outer.hold()
         return self._torque(q, dq, f_ext)
 

@@ -153,6 +153,7 @@ def reference_step(
     e_rot,
 ):  # pragma: no cover - compiled
     """Eq. (16) with the held orientation; integrates q_d, differentiates q̇_d (in place).
+    Returns |r_d − r| [m].
 
     ``gains`` = (k_pos, k_rot, λ², alpha of the q̈_d filter, dt, v_fb_max, w_fb_max, dq_max,
     q_lag_max). Beyond the paper, for pushes the drives cannot resist: the error feedback
@@ -202,6 +203,7 @@ def reference_step(
             qn = q[i] - q_lag_max
         q_d[i] = qn
         dq_d[i] = dq[i]
+    return math.sqrt(e_pos[0] ** 2 + e_pos[1] ** 2 + e_pos[2] ** 2)
 
 
 @njit(cache=True)

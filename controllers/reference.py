@@ -40,6 +40,7 @@ class JointReference:
         self._alpha_params: ReferenceParams | None = None
         self.e_pos = np.zeros(3)  # r_d − r [m]
         self.e_rot = np.zeros(3)  # log(R_d Rᵀ) [rad]
+        self.e_norm = 0.0  # |r_d − r| [m]
 
     def set_params(self, params: ReferenceParams) -> None:
         self.params = params
@@ -86,7 +87,7 @@ class JointReference:
                 ]
             )
             self._alpha_dt, self._alpha_params = dt, p
-        reference_step(
+        self.e_norm = reference_step(
             J,
             q,
             p_tcp,
