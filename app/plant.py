@@ -118,10 +118,15 @@ class Plant:
         d = self.data
         if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
             raise PlantDivergedError(f"non-finite state at t={self.time:.3f} s")
-        bad = int(mujoco.mjtWarning.mjWARN_BADQACC)
-        if d.warning[bad].number > 0:
-            msg = f"MuJoCo reported an unstable acceleration at t={self.time:.3f} s"
-            raise PlantDivergedError(msg)
+        w = mujoco.mjtWarning
+        for bad, what in (
+            (w.mjWARN_BADQACC, "an unstable acceleration"),
+            (w.mjWARN_BADQVEL, "a non-finite or huge velocity"),  # MuJoCo then resets qpos
+            (w.mjWARN_BADQPOS, "a non-finite or huge position"),
+        ):
+            if d.warning[int(bad)].number > 0:
+                msg = f"MuJoCo reported {what} at t={self.time:.3f} s"
+                raise PlantDivergedError(msg)
 
     def contacts_at(self, q: np.ndarray) -> list[str]:
         """Contacts the arm would have at joint angles q (6,) (a scratch state; the running

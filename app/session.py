@@ -505,6 +505,9 @@ class SessionRecording:
             sim.switch_inner(live_inner)
         if held.any():
             sim.input_log.append((0, "push", held))
+        # the configuration the restart used: the replay starts from it (a live server may
+        # replace sim.config later, e.g. as the target of a parameter ramp)
+        self._config = sim.config
         self.sim = sim
         self._per_client = per_client
         self._clients = {}
@@ -534,7 +537,7 @@ class SessionRecording:
         sim.input_log = None
         self.sim = None
         ticks = sim.ticks + sum(t for t, kind, _ in log if kind == "start")
-        cfg = sim.config
+        cfg = self._config
         meta = self._meta
         return Session(
             name=meta["name"],

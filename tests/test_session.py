@@ -253,3 +253,30 @@ def test_approach_to_a_new_path_records_and_replays_exactly(tmp_path):
     save_session(session, file)
     again = replay(load_session(file))
     np.testing.assert_array_equal(again.rows, sim.recorder.rows[: len(again.rows)])
+
+
+def test_session_keeps_the_config_it_started_from():
+    """A server may replace sim.config after recording starts (a ramp target): the session
+    still starts from the configuration of the restart, so the replay is exact."""
+    import dataclasses
+
+    from app.session import SessionRecording, replay
+    from app.simulation import Simulation
+    from paths import paper_helix
+
+    sim = Simulation(paper_helix(), record=True)
+    rec = SessionRecording()
+    rec.start(sim, scenario_name="cfg")
+    for _ in range(200):
+        sim.tick()
+    params = sim.controller.params
+    new = dataclasses.replace(
+        params, admittance=dataclasses.replace(params.admittance, c_min=400.0)
+    )
+    sim.config = dataclasses.replace(sim.config, params=new)  # what the engine does
+    sim.apply_params(new)
+    for _ in range(300):
+        sim.tick()
+    session = rec.stop()
+    assert session.params.admittance.c_min == 300.0
+    np.testing.assert_array_equal(replay(session).rows, sim.recorder.rows)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
-import time
 
 from controllers import INNER_LOOPS
 
@@ -17,20 +17,39 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from app.web.server import WebApp
 
     scenario = load_scenario(args.scenario)
+    if getattr(args, "path", None):
+        from app.web.designer import start_path
+
+        scenario = start_path(scenario, args.path, args.data_dir)
     if args.host not in ("127.0.0.1", "localhost", "::1"):
         print(
             f"guidesim: warning: serving on {args.host}: anyone who can reach this port "
             "can push the simulated robot and change its settings",
             file=sys.stderr,
         )
-    app = WebApp(scenario, host=args.host, port=args.port, inner=args.inner).start()
+    app = WebApp(
+        scenario, host=args.host, port=args.port, inner=args.inner, data_dir=args.data_dir
+    ).start()
     print(f"guidesim: serving {scenario.name} at {app.url}  (Ctrl-C to stop)", flush=True)
+    import signal
+    import threading
+
+    stop = threading.Event()  # Ctrl-C and SIGTERM: stop cleanly, exit 0
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
     try:
-        while app.sim_thread.alive:
-            time.sleep(0.5)
+        while app.sim_thread.alive and not stop.wait(0.5):
+            pass
     finally:
         app.stop()
-    return 0
+        saved = getattr(app, "saved_on_stop", None)
+        if saved is not None:
+            print(f"guidesim: recording in progress saved to {saved}", flush=True)
+    print("guidesim: stopped", flush=True)
+    # Everything is flushed and the port is closed. Skip the interpreter's teardown: with
+    # Viser's and MuJoCo's threads still winding down it could crash (SIGSEGV at exit).
+    sys.stderr.flush()
+    os._exit(0)
 
 
 def cmd_bench_serve(args: argparse.Namespace) -> int:
@@ -39,6 +58,14 @@ def cmd_bench_serve(args: argparse.Namespace) -> int:
     res = run_bench_serve(clients=args.clients, seconds=args.seconds, browsers=args.browsers)
     print(json.dumps(res, indent=2) if args.json else format_result(res))
     return 0
+
+
+def cmd_soak(args: argparse.Namespace) -> int:
+    from app.web.soak import format_result, run_soak
+
+    res = run_soak(minutes=args.minutes, clients=args.clients, warmup=args.warmup)
+    print(json.dumps(res, indent=2) if args.json else format_result(res), flush=True)
+    return 0 if res["ok"] else 1
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -51,6 +78,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="built-in scenario or file: its path and settings (scripted pushes off)",
     )
     s.add_argument("--inner", default="smc", choices=INNER_LOOPS, help="inner-loop controller")
+    s.add_argument(
+        "--data-dir",
+        default=None,
+        help="path library directory (default ~/.local/share/guidesim/paths); sessions go to "
+        "its sibling sessions/",
+    )
+    s.add_argument(
+        "--path", default=None, help="start on this path: a path file, or a library/built-in name"
+    )
     s.set_defaults(func=cmd_serve)
 
     b = sub.add_parser("bench-serve", help="real-time factor and scene refresh rate per client")
@@ -59,3 +95,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     b.add_argument("--seconds", type=float, default=60.0)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench_serve)
+
+    k = sub.add_parser("soak", help="long server run with scripted clients: leaks, RTF, latency")
+    k.add_argument("--minutes", type=float, default=30.0, help="simulated minutes (real time)")
+    k.add_argument("--clients", type=int, default=4, help="light websocket clients")
+    k.add_argument("--warmup", type=float, default=15.0, help="seconds before the baseline")
+    k.add_argument("--json", action="store_true")
+    k.set_defaults(func=cmd_soak)

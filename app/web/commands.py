@@ -154,4 +154,12 @@ class SettingsChanged:
     client_id: int | None = None
 
 
-Event = Refused | SettingsChanged
+@dataclass(frozen=True)
+class Alert:
+    """Outbox event for every client: the simulation diverged and was reset (notification
+    to all, and the message line)."""
+
+    message: str
+
+
+Event = Refused | SettingsChanged | Alert

@@ -28,6 +28,23 @@ from controllers import INNER_LOOPS, ControllerParams
 SPEED_RANGE = (0.05, 2.0)  # allowed sim/wall speed factors [-]
 MAX_TIMED_FORCE_N = 200.0
 MAX_TIMED_DURATION_S = 60.0
+# Live changes from the GUI are checked here on the server, whatever a client sends (a
+# websocket client need not respect a widget's range): [lo, hi] per setting, and
+# |x| <= LIVE_MAX_ABS for every other number (and every gain vector element).
+LIVE_RANGES: dict[str, tuple[float, float]] = {
+    "admittance.f_v": (0.0, 200.0),
+    "admittance.f_th": (0.0, 1e4),  # the FM preset raises it to 1e4 N
+    "admittance.c_min": (50.0, 3000.0),  # the slider's range
+    "admittance.c_max": (100.0, 5000.0),
+    "admittance.tau": (1e-3, 1.0),
+    "admittance.f_bar": (1.0, 500.0),
+    "reference.k_pos": (0.1, 500.0),
+    "smc.dbar": (0.0, 100.0),
+    "smc.kappa": (0.0, 0.99),
+    "realism.mass_error": (0.0, 0.5),
+    "realism.ft_noise_n": (0.0, 20.0),
+}
+LIVE_MAX_ABS = 1e6
 
 
 class CommandError(ValueError):
@@ -46,6 +63,10 @@ class SimEngine:
         self.speed = 1.0
         self.clock = 0.0  # display clock [s]
         self.total_ticks = 0
+        self.diverged = 0  # divergences recovered from (see recover)
+        self.last_good_s = 0.0  # s at the last healthy check [-]
+        self.recording: Any = None  # app.web.recording_panel.LiveRecording while recording
+        self.playback: Snapshot | None = None  # a replayed frame shown instead of the live sim
         self._load(scenario, inner)
 
     # -- setup ---------------------------------------------------------------------------
@@ -96,6 +117,10 @@ class SimEngine:
             n += 1
 
     def _apply(self, c: cmd.Command) -> None:
+        if isinstance(c, cmd.HandGrab | cmd.HandMove):
+            a = np.asarray(c.anchor, dtype=float)
+            if a.shape != (3,) or not np.all(np.isfinite(a)) or np.abs(a).max() > 100.0:
+                raise CommandError(f"push: gizmo position must be 3 finite numbers (got {a})")
         if isinstance(c, cmd.HandGrab):
             self.hands.grab(c.client_id, c.anchor)
         elif isinstance(c, cmd.HandMove):
@@ -108,8 +133,7 @@ class SimEngine:
             if c.name not in INNER_LOOPS:
                 raise CommandError(f"inner: unknown controller {c.name!r}")
             if c.name != self.inner:
-                ctrl = self.sim.controller
-                ctrl.set_inner(c.name, self.sim.plant.read_encoders(), ctrl.vel.dq.copy())
+                self.sim.switch_inner(c.name)  # recorded when recording
                 self.inner = c.name
                 self.sim.config = self._config()
         elif isinstance(c, cmd.Play):
@@ -140,10 +164,13 @@ class SimEngine:
             self.hands.settings = SpringSettings(c.k_n_per_m, c.f_max_n)
         elif isinstance(c, cmd.TimedForce):
             self._add_timed_force(c)
+        elif callable(getattr(c, "apply_to", None)):  # feature commands (designer, recording)
+            c.apply_to(self)
         else:
             raise CommandError(f"unknown command {type(c).__name__}")
 
     def _set_settings(self, values: dict[str, Any]) -> None:
+        check_live_values(values)
         params, realism = apply_overrides(self.params, self.realism, values)
         if realism != self.realism:
             # The plant and the nominal model are built from Realism: rebuild, keep s.
@@ -187,7 +214,7 @@ class SimEngine:
         """One 1 ms period: ramp step, interactive forces, plant + controller."""
         sim = self.sim
         if self.ramp is not None:
-            sim.controller.set_params(self.ramp.next())
+            sim.apply_params(self.ramp.next())  # recorded when recording
             if self.ramp.done:
                 self.ramp = None
         push = self.hands.total(sim.plant.tcp_true) if self.hands.anchors else None
@@ -195,6 +222,8 @@ class SimEngine:
             extra = self.timed.force(self.clock, sim.controller.outer.R_tnb)
             push = extra if push is None else push + extra
         sim.extra_push = np.zeros(3) if push is None else push
+        if self.recording is not None and self.hands.anchors:
+            self.recording.note_hands(self.hands.forces, sim.ticks)
         sim.tick()
         self.clock += self.dt
         self.total_ticks += 1
@@ -210,11 +239,59 @@ class SimEngine:
         try:
             self.sim.plant.check()
         except PlantDivergedError as exc:
-            self.outbox.put(cmd.Refused(f"simulation diverged ({exc}); reset to path start"))
+            self.recover(str(exc))
+            return
+        s = float(self.sim.controller.outer.s)
+        if math.isfinite(s):
+            self.last_good_s = min(max(s, 0.0), 1.0)
+
+    def recover(self, reason: str) -> None:
+        """The simulation diverged (or a tick raised): stop the robot, rebuild the simulation
+        at rest at the last healthy s (else s = 0), pause, and tell every client."""
+        s0 = getattr(self, "last_good_s", 0.0)
+        self.recording = None  # its Simulation is gone; the partial log cannot be replayed
+        self.playback = None
+        try:
             self.sim = Simulation(self.scenario.path, self._config(), None, record=False)
-            self._restarted()
+            self._restart_at(s0)
+        except Exception:
+            s0 = 0.0
+            self.sim = Simulation(self.scenario.path, self._config(), None, record=False)
+            self._restart_at(s0)
+        self.last_good_s = s0
+        self.playing = False
+        self.diverged += 1
+        self.outbox.put(
+            cmd.Alert(
+                f"simulation diverged ({reason}); the robot was stopped and restarted at rest "
+                f"at s = {s0:.3f}, paused — press Play to continue"
+            )
+        )
+
+    def shutdown(self, sessions_dir: Any = None) -> Any:
+        """Server shutdown (sim thread stopped): a recording in progress is stopped and
+        saved to ``sessions_dir``; returns the file written, or None."""
+        live, self.recording = self.recording, None
+        if live is None or sessions_dir is None:
+            return None
+        import re
+        import time
+        from pathlib import Path as FsPath
+
+        from app.session import save_session
+
+        session = live.stop()
+        folder = FsPath(sessions_dir)
+        folder.mkdir(parents=True, exist_ok=True)
+        stem = re.sub(r"[^a-z0-9._-]+", "-", session.name.lower()).strip("-.")[:60] or "session"
+        file = folder / f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}-shutdown.json"
+        save_session(session, file)
+        return file
 
     def snapshot(self, rtf: float = 0.0, us_per_tick: float = 0.0, dropped_s: float = 0.0):
+        if self.playback is not None:  # scrubbing a recording: show its frame, not the sim
+            self.last = self.playback
+            return self.last
         self.last = self._make_snapshot(rtf, us_per_tick, dropped_s)
         self.history.maybe_add(self.last)
         return self.last
@@ -230,7 +307,7 @@ class SimEngine:
         return Snapshot(
             clock_s=self.clock,
             s=float(outer.s),
-            mode=outer.mode.name,
+            mode=sim.controller.mode.name,  # MOVING while approaching, YIELDING
             v=float(outer.v),
             c=float(outer.c),
             tcp=tcp,
@@ -260,3 +337,22 @@ class SimEngine:
         group, _, name = key.partition(".")
         target = self.realism if group == "realism" else getattr(self.params, group)
         return getattr(target, name)
+
+
+def check_live_values(values: dict[str, Any]) -> None:
+    """Refuse (:class:`CommandError`) a live value that is not a finite number in range."""
+    for key, raw in values.items():
+        items = raw if isinstance(raw, list | tuple) else [raw]
+        for x in items:
+            if isinstance(x, bool) or not isinstance(x, int | float | str):
+                raise CommandError(f"{key}: expected a number (got {type(x).__name__})")
+            try:
+                parts = [float(p) for p in x.split(",")] if isinstance(x, str) else [float(x)]
+            except ValueError:
+                continue  # not a number: apply_overrides gives the message
+            for v in parts:
+                if not math.isfinite(v) or abs(v) > LIVE_MAX_ABS:
+                    raise CommandError(f"{key}: must be a finite number (got {x!r})")
+                lo, hi = LIVE_RANGES.get(key, (-LIVE_MAX_ABS, LIVE_MAX_ABS))
+                if not lo <= v <= hi:
+                    raise CommandError(f"{key}: must be in [{lo:g}, {hi:g}] (got {v:g})")

@@ -166,11 +166,21 @@ class Panel:
             if "spring" in ev.message:
                 s = self.engine.hands.settings
                 self.spring_k.value, self.spring_max.value = s.k_n_per_m, s.f_max_n
+            # Dropdowns and the speed slider hold whatever a client sent: put them back.
+            self.inner.value = self.engine.inner
+            self.speed.value = min(max(self.engine.speed, 0.1), 1.0)
+            if self.engine.scenario.name in BUILTIN_SCENARIOS:
+                self.scenario.value = self.engine.scenario.name
             client = (
                 self.server.get_clients().get(ev.client_id) if ev.client_id is not None else None
             )
             if client is not None:
                 client.add_notification("Refused", ev.message, auto_close_seconds=6.0, color="red")
+        elif isinstance(ev, cmd.Alert):  # the simulation diverged: tell everyone
+            self.message.content = f"⚠️ **{ev.message}**"
+            for client in self.server.get_clients().values():
+                client.add_notification("Simulation reset", ev.message, color="yellow")
+            self.sync()
         else:
             self.message.content = ""
             self.sync()

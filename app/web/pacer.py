@@ -64,7 +64,10 @@ class SimThread:
         wall_ref, done, speed, was_playing = clock(), 0, eng.speed, eng.playing
         last_snap = 0.0
         while not self._stop.is_set():
-            eng.drain(self.commands)
+            try:
+                eng.drain(self.commands)
+            except Exception as exc:  # a bug in a command must not end the sim thread
+                eng.recover(f"{type(exc).__name__} in a command: {exc}")
             now = clock()
             if eng.playing != was_playing or eng.speed != speed:
                 wall_ref, done, speed, was_playing = now, 0, eng.speed, eng.playing
@@ -75,8 +78,11 @@ class SimThread:
                     done += due - self.max_catchup
                     due = self.max_catchup
                 t0 = clock()
-                for _ in range(due):
-                    eng.tick()
+                try:
+                    for _ in range(due):
+                        eng.tick()
+                except Exception as exc:  # e.g. non-finite state deep in the controller
+                    eng.recover(f"{type(exc).__name__}: {exc}")
                 t1 = clock()
                 self._busy_s += t1 - t0
                 self._ticks += due

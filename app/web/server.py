@@ -41,6 +41,7 @@ class WebApp:
         inner: str = "smc",
         seed: int = 0,
         env_map: bool = True,
+        data_dir: str | None = None,
     ) -> None:
         self.engine = SimEngine(scenario, inner=inner, seed=seed)
         self.sim_thread = SimThread(self.engine)
@@ -53,10 +54,33 @@ class WebApp:
         self.panel = Panel(self.server, self.engine, self.put)
         self.plots = Plots(self.server)
         self.gizmos = Gizmos(self.server, self.put, lambda: self.engine.last.tcp)
+        self._feature_panels(scenario, data_dir)
+        self._guard()
         self._stop = threading.Event()
         self._publisher = threading.Thread(target=self._publish, name="guidesim-pub", daemon=True)
         self.frames = 0  # scene refreshes sent
         self._path_of = scenario.path
+
+    def _guard(self) -> None:
+        """Refuse malformed client messages and oversized uploads (app/web/guard.py)."""
+        from app.library import MAX_UPLOAD_BYTES
+        from app.web import guard
+
+        guard.install(self.server, MAX_UPLOAD_BYTES)
+        self.server.on_client_connect(lambda c: guard.install_client(self.server, c))
+
+    def _feature_panels(self, scenario: Scenario, data_dir: str | None) -> None:
+        """Path designer, library and recording folders (app/web/designer.py & co)."""
+        from app.library import PathLibrary, default_data_dir
+        from app.web.designer import DesignerPanel
+        from app.web.library_panel import LibraryPanel
+        from app.web.recording_panel import RecordingPanel, sessions_dir_for
+
+        self.library = PathLibrary(data_dir or default_data_dir())
+        self.designer = DesignerPanel(self.server, self.engine, self.put, scenario.path)
+        self.library_panel = LibraryPanel(self.server, self.library, self.designer)
+        sessions = sessions_dir_for(self.library.data_dir)
+        self.recording_panel = RecordingPanel(self.server, self.engine, self.put, sessions)
 
     @property
     def url(self) -> str:
@@ -79,7 +103,12 @@ class WebApp:
     def stop(self) -> None:
         self._stop.set()
         self.sim_thread.stop()
+        self.saved_on_stop = None
+        if not self.sim_thread.alive:  # the engine is ours now: flush a recording
+            rec = getattr(self, "recording_panel", None)
+            self.saved_on_stop = self.engine.shutdown(rec.sessions_dir if rec else None)
         self._publisher.join(2.0)
+        self.designer.stop()
         self.server.stop()
 
     @property
@@ -123,4 +152,5 @@ class WebApp:
         if self.frames % PLOT_EVERY == 0:
             self.plots.update(snap, eng.history)
             self.panel.refresh_derived()
+            self.designer.refresh(snap)
         self.frames += 1

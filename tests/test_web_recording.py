@@ -1,0 +1,77 @@
+"""Recording through the engine: record → stop → save → load → replay equals the live rows."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.recorder import Recorder
+from app.scenario import load_scenario
+from app.session import SessionPlayback, load_session, replay, save_session
+from app.web import commands as cmd
+from app.web.engine import SimEngine
+from app.web.recording_panel import (
+    BackToLive,
+    PlaybackView,
+    ShowFrame,
+    StartRecording,
+    StopRecording,
+    sessions_dir_for,
+)
+
+
+def test_record_save_load_replay_rows_equal_live(tmp_path) -> None:
+    eng = SimEngine(load_scenario("helix-cvf"))
+    for _ in range(300):
+        eng.tick()
+    eng.sim.recorder = Recorder(5000)  # live rows, to compare (the web sim records none)
+    s0: list[float] = []
+    eng.apply(StartRecording("demo", None, s0.append))
+    assert eng.recording is not None and 0 < s0[0] < 1
+    assert eng.sim.recorder.n == 0  # restarted at rest at its current s
+    for i in range(1500):
+        if i == 100:
+            eng.apply(cmd.HandGrab(1, eng.sim.plant.tcp_true.copy()))
+        if 100 < i < 600 and i % 10 == 0:
+            eng.apply(cmd.HandMove(1, eng.sim.plant.tcp_true + np.array([0.03, 0.02, 0.0])))
+        if i == 600:
+            eng.apply(cmd.HandRelease(1))
+        if i == 700:
+            eng.apply(cmd.SetSettings({"admittance.c_min": 400}))  # a ramp: apply_params
+        if i == 1100:
+            eng.apply(cmd.SetInner("pd-gravity"))
+        eng.tick()
+    live = eng.sim.recorder.rows.copy()
+    box: list = []
+    eng.apply(StopRecording(None, box.append))
+    session = box[0]
+    assert eng.recording is None and session.ticks == 1500
+    kinds = {k for _, k, _ in session.events}
+    assert {"push", "params", "inner"} <= kinds
+    assert session.clients and "browser-1" in session.clients
+    file = sessions_dir_for(tmp_path / "paths") / "demo.json"
+    file.parent.mkdir(parents=True)
+    save_session(session, file)
+    assert file.parent == tmp_path / "sessions"
+    rows = replay(load_session(file)).rows
+    assert rows.shape == live.shape
+    assert np.array_equal(rows, live)  # exact
+
+
+def test_playback_frame_pauses_live_and_back_to_live() -> None:
+    eng = SimEngine(load_scenario("helix-cvf"))
+    eng.apply(StartRecording("short"))
+    for _ in range(400):
+        eng.tick()
+    box: list = []
+    eng.apply(StopRecording(None, box.append))
+    view = PlaybackView(SessionPlayback(box[0]), eng.sim.plant.model)
+    snap, fr = view.snapshot_at(0.2)
+    assert fr["index"] == 199
+    np.testing.assert_allclose(snap.tcp, fr["tcp"])
+    assert snap.body_xpos.shape == eng.last.body_xpos.shape
+    # the tool body's pose from the replayed qpos matches the logged TCP within cm
+    assert np.min(np.linalg.norm(snap.body_xpos - snap.tcp, axis=1)) < 0.2
+    eng.apply(ShowFrame(snap))
+    assert not eng.playing and eng.snapshot() is snap
+    eng.apply(BackToLive())
+    assert eng.playing and eng.snapshot() is not snap
