@@ -495,7 +495,8 @@ class DesignerPanel:
                 self._sync_waypoint_fields()
                 return
             p = [float(h.value) for h in self.wp_xyz]
-            self._guard(lambda: st.move_waypoint(st.selected, p), e)
+            sel: int = st.selected
+            self._guard(lambda: st.move_waypoint(sel, p), e)
             self._sync_gizmos()
             self._sync_waypoint_fields()
             self.changed()
@@ -506,7 +507,7 @@ class DesignerPanel:
                 self.say("✗ **Refused:** waypoints: choose polyline or spline", e)
                 return
             if self._guard(self.state.add_waypoint, e):
-                self.say(f"added waypoint {self.state.selected + 1}")
+                self.say(f"added waypoint {(self.state.selected or 0) + 1}")
             self._sync_gizmos()
             self._sync_waypoint_fields()
             self.changed()

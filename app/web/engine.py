@@ -100,9 +100,10 @@ class SimEngine:
         """Execute one command; user errors become a :class:`Refused` event."""
         from app.errors import USER_ERRORS
 
+        refusable: tuple[type[BaseException], ...] = (*USER_ERRORS, CommandError, ValueError)
         try:
             self._apply(c)
-        except (*USER_ERRORS, CommandError, ValueError) as exc:
+        except refusable as exc:
             keys = tuple(c.values) if isinstance(c, cmd.SetSettings) else ()
             self.outbox.put(cmd.Refused(str(exc), keys, getattr(c, "client_id", None)))
 

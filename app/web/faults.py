@@ -118,7 +118,7 @@ class LightClient:
             if self._keep_times:
                 self.refresh_times.append(now)
         elif typ == "GuiUpdateMessage":
-            uuid = m.get("uuid")
+            uuid = str(m.get("uuid"))
             upd = m.get("updates") or {}
             if "value" in upd:
                 self._set_value(uuid, upd["value"], now)

@@ -43,7 +43,7 @@ class Panel:
         self.server = server
         self.engine = engine
         self.put = put
-        self.widgets: dict[str, viser.GuiInputHandle] = {}
+        self.widgets: dict[str, Any] = {}  # viser handles; Any: their .value setters are untyped
         gui = server.gui
         self.message = gui.add_markdown("")
         with gui.add_folder("Simulation"):
@@ -63,7 +63,7 @@ class Panel:
             self.top_speed = gui.add_markdown("")
         with gui.add_folder("Inner loop", expand_by_default=False):
             inner = gui.add_dropdown("controller", INNER_LOOPS, initial_value=engine.inner)
-            self.inner = inner
+            self.inner: Any = inner
 
             @inner.on_update
             def _(e: viser.GuiEvent) -> None:
@@ -119,26 +119,40 @@ class Panel:
             "Reset to path start": lambda c: cmd.Reset(c),
             "Play scripted demo": lambda c: cmd.PlayDemo(c),
         }
+
+        def clicked(make: Callable[[int | None], cmd.Command]) -> Callable[[Any], None]:
+            def on_click(e: Any) -> None:
+                put(make(e.client_id))
+
+            return on_click
+
         for label, make in buttons.items():
-            gui.add_button(label).on_click(lambda e, make=make: put(make(e.client_id)))
+            gui.add_button(label).on_click(clicked(make))
         speed = gui.add_slider("speed [× real time]", 0.1, 1.0, 0.05, initial_value=1.0)
-        self.speed = speed
-        speed.on_update(
-            lambda e: e.client is not None and put(cmd.SetSpeed(float(speed.value), e.client_id))
-        )
+        self.speed: Any = speed
+
+        def on_speed(e: Any) -> None:
+            if e.client is not None:
+                put(cmd.SetSpeed(float(speed.value), e.client_id))
+
+        speed.on_update(on_speed)
         names = BUILTIN_SCENARIOS
         initial = self.engine.scenario.name if self.engine.scenario.name in names else names[0]
         scen = gui.add_dropdown("scenario", names, initial_value=initial)
-        self.scenario = scen
-        scen.on_update(
-            lambda e: e.client is not None and put(cmd.LoadScenario(scen.value, e.client_id))
-        )
+        self.scenario: Any = scen
+
+        def on_scenario(e: Any) -> None:
+            if e.client is not None:
+                put(cmd.LoadScenario(scen.value, e.client_id))
+
+        scen.on_update(on_scenario)
 
     def _push(self, gui: viser.GuiApi) -> None:
         spring = self.engine.hands.settings
         k = gui.add_number("spring k [N/m]", initial_value=spring.k_n_per_m, step=10.0)
         fmax = gui.add_number("spring clamp [N]", initial_value=spring.f_max_n, step=1.0)
-        self.spring_k, self.spring_max = k, fmax
+        self.spring_k: Any = k
+        self.spring_max: Any = fmax
 
         def spring_changed(e: viser.GuiEvent) -> None:
             if e.client is not None:
@@ -152,7 +166,12 @@ class Panel:
         apply = gui.add_button("Apply force")
         apply.on_click(
             lambda e: self.put(
-                cmd.TimedForce(tuple(vec.value), float(dur.value), frame.value, e.client_id)
+                cmd.TimedForce(
+                    (float(vec.value[0]), float(vec.value[1]), float(vec.value[2])),
+                    float(dur.value),
+                    frame.value,
+                    e.client_id,
+                )
             )
         )
 

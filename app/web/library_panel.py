@@ -149,8 +149,13 @@ class LibraryPanel:
         self.delete_btn.on_click(self._action(self._delete))
         self.download_btn.on_click(self._action(self._download))
         self.upload_btn.on_upload(self._action(self._upload))
-        self.entry.on_update(lambda e: e.client is not None and self._reset_confirmations())
-        self.save_as.on_update(lambda e: e.client is not None and self._reset_confirmations())
+
+        def reset_confirmations(e: Any) -> None:
+            if e.client is not None:
+                self._reset_confirmations()
+
+        self.entry.on_update(reset_confirmations)
+        self.save_as.on_update(reset_confirmations)
         self.refresh_list()
 
     def _reset_confirmations(self) -> None:
