@@ -82,8 +82,14 @@ def test_invalid_value_refused_and_reset(page, web_app) -> None:  # type: ignore
 
 
 def _settle_fam(web_app) -> None:  # type: ignore[no-untyped-def]
-    """Only the human moves the robot (FAM); wait until it stands still mid-path."""
-    web_app.put(cmd.SetSettings({"admittance.f_v": 0.0, "admittance.f_th": 1.2}))
+    """Only the human moves the robot (FAM); wait until it stands still mid-path. Earlier
+    tests let it run with a virtual force, and on a slow machine it may have reached the goal,
+    where a forward push is rightly refused: restart, let it run to s ≈ 0.2, then hold."""
+    web_app.put(cmd.SetSettings({"admittance.f_v": 40.0, "admittance.f_th": 1.2}))
+    web_app.put(cmd.Reset())
+    wait_until(lambda: web_app.snapshot.s < 0.01, what="restarted")  # not a stale snapshot
+    wait_until(lambda: 0.15 < web_app.snapshot.s < 0.5, timeout=30, what="mid-path")
+    web_app.put(cmd.SetSettings({"admittance.f_v": 0.0}))
     wait_until(lambda: abs(web_app.snapshot.v) < 1e-4, what="robot at rest")
 
 
@@ -124,14 +130,21 @@ def _drag(page, web_app, axis: int, hold_s: float = 2.5, pixels: float = 70.0) -
     wait_until(lambda: not web_app.engine.hands.anchors, timeout=5, what="push released")
     wait_until(lambda: not web_app.snapshot.push.any(), timeout=5, what="push zero")
     time.sleep(1.0)
-    return {"s0": s0, "s_held": held.s, "s_after": web_app.snapshot.s, "f_tnb": held.f_tnb}
+    return {
+        "s0": s0,
+        "s_held": held.s,
+        "s_after": web_app.snapshot.s,
+        "f_tnb": held.f_tnb,
+        "mode": held.mode,
+        "f_v": web_app.engine.sim.controller.params.admittance.f_v,
+    }
 
 
 def test_drag_along_tangent_advances_and_normal_does_not(page, web_app, tmp_path) -> None:  # type: ignore[no-untyped-def]
     _settle_fam(web_app)
     tangent = _drag(page, web_app, axis=0)
     ds_t = tangent["s_after"] - tangent["s0"]
-    assert abs(ds_t) > 0.005, f"tangential drag moved s by only {ds_t:.5f}"
+    assert abs(ds_t) > 0.005, f"tangential drag moved s by only {ds_t:.5f}: {tangent}"
     wait_until(lambda: abs(web_app.snapshot.v) < 2e-3, what="stops after release")
     s_rest = web_app.snapshot.s
     time.sleep(0.5)
