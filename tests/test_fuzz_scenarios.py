@@ -10,23 +10,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from app.scenario import Scenario, ScenarioError, builtin_scenario_text, parse_scenario
+from tests.json_strategies import json_values
 
 VALID = json.loads(builtin_scenario_text("helix-cvf"))
-
-json_scalars = st.one_of(
-    st.none(),
-    st.booleans(),
-    st.integers(-(10**12), 10**12),
-    st.floats(allow_nan=True, allow_infinity=True),
-    st.text(max_size=20),
-)
-json_values = st.recursive(
-    json_scalars,
-    lambda children: st.one_of(
-        st.lists(children, max_size=5), st.dictionaries(st.text(max_size=10), children, max_size=5)
-    ),
-    max_leaves=25,
-)
 
 
 def _check(text: str | bytes) -> None:

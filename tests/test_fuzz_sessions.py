@@ -13,21 +13,8 @@ from hypothesis import strategies as st
 from app.session import Session, SessionError, SessionRecording, parse_session
 from app.simulation import Simulation
 from paths import paper_line
+from tests.json_strategies import json_values
 
-json_scalars = st.one_of(
-    st.none(),
-    st.booleans(),
-    st.integers(-(10**12), 10**12),
-    st.floats(allow_nan=True, allow_infinity=True),
-    st.text(max_size=20),
-)
-json_values = st.recursive(
-    json_scalars,
-    lambda c: st.one_of(
-        st.lists(c, max_size=5), st.dictionaries(st.text(max_size=10), c, max_size=5)
-    ),
-    max_leaves=25,
-)
 FAST = settings(max_examples=200, deadline=None, suppress_health_check=list(HealthCheck))
 
 
