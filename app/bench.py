@@ -2,10 +2,11 @@
 
 (a) raw floor: one ``mj_step`` of the scene plus one Pinocchio dynamics call
     (``computeAllTerms``) on the same model — what any controller on this stack pays;
-(b) whole loop: :meth:`Simulation.tick` on the helix in combined mode (plant, sensor
-    models, conditioning, both controller loops, logging).
-Both in one process, interleaved in rounds, best round reported (the least disturbed by the
-machine's other work), plus the median.
+(b) whole loop: :meth:`Simulation.tick` over the whole helix-cvf scenario (35 s: free
+    motion, the scripted human pulling back and pushing forward; plant, sensor models,
+    conditioning, both controller loops, logging), so every round has the same mix of ticks.
+Both in one process, interleaved in rounds of the same tick count; the best round is
+reported (the least disturbed by the machine's other work), and the median.
 """
 
 from __future__ import annotations
@@ -37,23 +38,22 @@ def _floor_round(n: int) -> float:
     return (time.perf_counter() - t0) / n * 1e6
 
 
-def _loop_round(sim: Simulation, n: int) -> float:
+def _loop_round(n: int) -> float:
+    """µs per tick over the first n ticks of the helix-cvf scenario, in a fresh simulation."""
+    scenario = load_scenario("helix-cvf")
+    sim = Simulation(scenario.path, SimConfig(), scenario.schedule(0), capacity=n + 1)
     t0 = time.perf_counter()
     for _ in range(n):
         sim.tick()
     return (time.perf_counter() - t0) / n * 1e6
 
 
-def run_bench(rounds: int = 5, ticks: int = 3000) -> dict[str, float]:
-    scenario = load_scenario("helix-cvf")
-    sim = Simulation(
-        scenario.path, SimConfig(), scenario.schedule(0), capacity=rounds * ticks + 1000
-    )
-    _loop_round(sim, 500)  # warm-up: past the tare
+def run_bench(rounds: int = 5, ticks: int = 35_000) -> dict[str, float]:
+    _loop_round(500)  # warm-up: compiled kernels loaded, caches hot
     floors, loops = [], []
     for _ in range(rounds):
         floors.append(_floor_round(ticks))
-        loops.append(_loop_round(sim, ticks))
+        loops.append(_loop_round(ticks))
     floor, loop = min(floors), min(loops)
     return {
         "raw_floor_us": floor,

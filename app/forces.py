@@ -49,13 +49,21 @@ class ForceSchedule:
             self._dirs.append(d / np.linalg.norm(d))
         self._freq = rng.uniform(0.5, 6.0, size=(len(self.pushes), 3, self.N_TONES))
         self._phase = rng.uniform(0, 2 * math.pi, size=(len(self.pushes), 3, self.N_TONES))
+        self._zero = np.zeros(3)
+        self._zero.flags.writeable = False
+        self._first_start = min((p.start_s for p in self.pushes), default=0.0)
+        self._last_end = max((p.end_s for p in self.pushes), default=0.0)
 
     @property
     def end_s(self) -> float:
         return max((p.end_s for p in self.pushes), default=0.0)
 
     def force(self, t: float, R_tnb: np.ndarray) -> np.ndarray:
-        """Force (3,) [N] at time t [s]; R_tnb (3, 3) the TNB frame at the current s."""
+        """Force (3,) [N] at time t [s]; R_tnb (3, 3) the TNB frame at the current s.
+
+        The returned array must not be modified (with no push active it is a shared zero)."""
+        if not self.pushes or t <= self._first_start or t >= self._last_end:
+            return self._zero
         total = np.zeros(3)
         for k, p in enumerate(self.pushes):
             if t <= p.start_s or t >= p.end_s:
