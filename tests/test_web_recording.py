@@ -75,3 +75,29 @@ def test_playback_frame_pauses_live_and_back_to_live() -> None:
     assert not eng.playing and eng.snapshot() is snap
     eng.apply(BackToLive())
     assert eng.playing and eng.snapshot() is not snap
+
+
+def test_replay_plots_show_the_window_ending_at_the_scrubbed_instant():
+    import numpy as np
+
+    from app.recorder import INDEX
+    from app.session import SessionPlayback, SessionRecording
+    from app.simulation import Simulation
+    from app.web.recording_panel import PlaybackView
+    from paths import paper_helix
+
+    sim = Simulation(paper_helix(), record=True)
+    rec = SessionRecording()
+    rec.start(sim, scenario_name="plots")
+    for _ in range(3000):
+        sim.tick()
+    session = rec.stop()
+    rows = sim.recorder.rows.copy()
+    view = PlaybackView(SessionPlayback(session, rows), sim.plant.model)
+    hist = view.history_at(2.0)
+    series = hist.series()
+    assert 50 <= len(series) <= hist.n
+    assert series[-1, 0] == rows[view.pb.index_at(2.0), INDEX["t"]]  # ends at the instant
+    assert np.all(np.diff(series[:, 0]) > 0)
+    i = view.pb.index_at(series[0, 0])
+    assert series[0, 1] == rows[i, INDEX["s"]]  # s column comes from the recording

@@ -37,6 +37,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from app.recorder import INDEX
 from app.session import (
     Session,
     SessionError,
@@ -47,7 +48,7 @@ from app.session import (
 )
 from app.text import UserError
 from app.web.engine import CommandError
-from app.web.snapshot import Snapshot
+from app.web.snapshot import History, Snapshot
 
 
 def sessions_dir_for(data_dir: FsPath) -> FsPath:
@@ -120,6 +121,7 @@ class ShowFrame:
     """Pause the live sim and show a replayed snapshot."""
 
     snapshot: Snapshot
+    history: History | None = None  # the plots' 10 s window ending at the shown instant
     client_id: int | None = None
 
     def apply_to(self, engine: Any) -> None:
@@ -127,6 +129,7 @@ class ShowFrame:
             raise CommandError("replay: stop the recording first")
         engine.playing = False
         engine.playback = self.snapshot
+        engine.playback_history = self.history
         engine.last = self.snapshot
 
 
@@ -136,6 +139,7 @@ class BackToLive:
 
     def apply_to(self, engine: Any) -> None:
         engine.playback = None
+        engine.playback_history = None
         engine.playing = True
 
 
@@ -179,6 +183,37 @@ class PlaybackView:
             scenario=f"replay: {self.pb.session.name}",
         )
         return snap, fr
+
+    def history_at(self, t: float) -> History:
+        """The plots' window (10 s at 50 Hz) of the recording, ending at time t [s]."""
+        hist = History()
+        rows = self.pb.rows
+        if not len(rows):
+            return hist
+        i_end = self.pb.index_at(t)
+        step = max(1, round(hist.period / self.pb.dt))
+        i0 = max(0, i_end - hist.n * step + 1)
+        idx = np.arange(i_end, i0 - 1, -step)[::-1]  # ends exactly at the instant
+        c = INDEX
+        err = np.linalg.norm(
+            rows[idx, c["x"] : c["z"] + 1] - rows[idx, c["xd"] : c["zd"] + 1], axis=1
+        )
+        block = np.column_stack(
+            [
+                rows[idx, c["t"]],
+                rows[idx, c["s"]],
+                rows[idx, c["ft"]],
+                rows[idx, c["fn"]],
+                rows[idx, c["fb"]],
+                rows[idx, c["v"]],
+                rows[idx, c["c"]],
+                err * 1e3,
+            ]
+        )[-hist.n :]
+        hist.data[: len(block)] = block
+        hist.trail[:] = rows[idx[-1], c["x"] : c["z"] + 1]
+        hist.count = len(block)
+        return hist
 
 
 def frame_text(fr: dict[str, Any]) -> str:
@@ -379,7 +414,7 @@ class RecordingPanel:
         if view is None:
             raise SessionError("replay: load a session first")
         snap, fr = view.snapshot_at(t)
-        self.put(ShowFrame(snap))
+        self.put(ShowFrame(snap, view.history_at(t)))
         self.frame_md.content = frame_text(fr)
         return snap
 

@@ -146,11 +146,13 @@ class WebApp:
         if eng.scenario.path is not self._path_of:
             self._path_of = eng.scenario.path
             self.scene.set_path(self._path_of)
+        history = eng.playback_history if eng.playback is not None else None
+        history = history if history is not None else eng.history
         with self.server.atomic():
-            self.scene.update(snap, eng.history)
+            self.scene.update(snap, history)
             self.gizmos.update(snap)
         if self.frames % PLOT_EVERY == 0:
-            self.plots.update(snap, eng.history)
+            self.plots.update(snap, history)
             self.panel.refresh_derived()
             self.designer.refresh(snap)
         self.frames += 1
