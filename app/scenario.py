@@ -18,11 +18,12 @@ import json
 import math
 from importlib import resources
 from pathlib import Path as FsPath
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from app.forces import ForceSchedule, Push
+from app.jsonfile import Finite, reject_non_finite, validation_message
 from app.text import UserError
 from paths import BUILTIN_PATHS, Path, PathFileError, load_path, path_from_spec
 
@@ -33,9 +34,6 @@ MAX_BYTES = 1_000_000
 
 class ScenarioError(UserError):
     """A scenario file or name is invalid; the message is one line naming the problem."""
-
-
-Finite = Annotated[float, Field(allow_inf_nan=False)]
 
 
 class PushModel(BaseModel):
@@ -95,13 +93,6 @@ class Scenario:
         return ForceSchedule(self.pushes, seed)
 
 
-def _one_line(exc: ValidationError) -> str:
-    err = exc.errors()[0]
-    loc = ".".join(str(x) for x in err["loc"]) or "(root)"
-    more = f" (+{len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
-    return f"{loc}: {err['msg']}{more}"
-
-
 def resolve_path(ref: str | dict[str, Any], base_dir: FsPath | None) -> Path:
     """A path reference in a scenario: built-in name, file (relative to the scenario) or spec."""
     try:
@@ -132,7 +123,7 @@ def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> 
             msg = f"{source}: not UTF-8 text ({exc.reason} at byte {exc.start})"
             raise ScenarioError(msg) from None
     try:
-        data = json.loads(text, parse_constant=_reject_constant)
+        data = json.loads(text, parse_constant=reject_non_finite)
     except json.JSONDecodeError as exc:
         raise ScenarioError(
             f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
@@ -148,12 +139,8 @@ def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> 
     try:
         spec = ScenarioModel.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError(_one_line(exc)) from None
+        raise ScenarioError(validation_message(exc)) from None
     return Scenario(spec, resolve_path(spec.path, base_dir), source)
-
-
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"non-finite number {name} is not allowed")
 
 
 BUILTIN_SCENARIOS = ("linear", "helix-fm", "helix-fam", "helix-cvf")

@@ -60,12 +60,13 @@ import os
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path as FsPath
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from app.forces import ForceSchedule, Push
+from app.jsonfile import Finite, reject_non_finite, validation_message
 from app.realism import Realism, RealismError
 from app.recorder import COLUMNS, INDEX, Recorder
 from app.scenario import PushModel
@@ -274,7 +275,6 @@ def _event_to_json(event: tuple[int, str, Any]) -> list[Any]:
 
 
 # ----------------------------------------------------------------------------- validation
-Finite = Annotated[float, Field(allow_inf_nan=False)]
 
 
 class _SessionModel(BaseModel):
@@ -297,13 +297,6 @@ class _SessionModel(BaseModel):
     duration_s: Finite | None = None
     events: list[list[Any]] = Field(default_factory=list, max_length=MAX_EVENTS)
     clients: dict[str, list[list[Any]]] = Field(default_factory=dict)
-
-
-def _one_line(exc: ValidationError) -> str:
-    err = exc.errors(include_url=False)[0]
-    loc = ".".join(str(x) for x in err["loc"]) or "(root)"
-    more = f" (+{len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
-    return f"{loc}: {err['msg']}{more}"
 
 
 def _path(ref: Any, where: str) -> Path:
@@ -352,10 +345,6 @@ def _event_from_json(i: int, raw: list[Any]) -> tuple[int, str, Any]:
     )
 
 
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"non-finite number {name} is not allowed")
-
-
 def session_from_dict(data: Any) -> Session:
     if not isinstance(data, dict):
         raise SessionError("session: top level must be a JSON object")
@@ -367,7 +356,7 @@ def session_from_dict(data: Any) -> Session:
     try:
         m = _SessionModel.model_validate(data)
     except ValidationError as exc:
-        raise SessionError(_one_line(exc)) from None
+        raise SessionError(validation_message(exc)) from None
     events = [_event_from_json(i, e) for i, e in enumerate(m.events)]
     ticks_in_segment = 0
     elapsed = 0  # ticks before the current segment
@@ -421,7 +410,7 @@ def parse_session(data: str | bytes, source: str = "<session>") -> Session:
         except UnicodeDecodeError as exc:
             raise SessionError(f"{source}: not UTF-8 text (byte {exc.start})") from None
     try:
-        raw = json.loads(data, parse_constant=_reject_constant)
+        raw = json.loads(data, parse_constant=reject_non_finite)
     except json.JSONDecodeError as exc:
         raise SessionError(
             f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
