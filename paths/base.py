@@ -81,6 +81,13 @@ class Path(abc.ABC):
     def frame_at(self, s: float) -> tuple[FloatArray, FloatArray]:
         """(r (3,), R (3, 3)) with R's columns t, n, b (right-handed)."""
 
+    def frame_into(self, s: float, r_out: FloatArray, R_out: FloatArray) -> None:
+        """:meth:`frame_at` written into r_out (3,) and R_out (3, 3), for per-tick callers
+        that keep their own buffers (closed-form paths override it to allocate nothing)."""
+        r, R = self.frame_at(s)
+        r_out[:] = r
+        R_out[:] = R
+
     @abc.abstractmethod
     def curvature(self, s: float) -> float:
         """Curvature κ(s) [1/m]."""

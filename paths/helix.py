@@ -18,14 +18,37 @@ import math
 from typing import Any
 
 import numpy as np
+from numba import njit
 
-from ._validate import FloatArray, as_float, as_unit3, as_vec3
-from .base import Path, clamp_s, clamp_s_array, scalar_frame
+from ._validate import FloatArray, as_float, as_unit3, as_vec3, readonly
+from .base import Path, clamp_s, clamp_s_array
 from .errors import PathError
 from .frames import plane_basis
 
 #: Upper bound on the number of turns (keeps tables / sampling bounded).
 MAX_TURNS = 1e4
+
+
+@njit(cache=True)
+def _coil_frame(g, s, r, R):  # pragma: no cover - compiled
+    """r (3,) = r_p(s) [m] and R (3, 3) = [t n b] of a coil, in place, for clamped s.
+
+    g (19,): centre o (3,), radius, φ0, ω = dφ/ds, total rise, α, β, e1 (3,), e2 (3,),
+    axis a (3,) (see :meth:`_Coil._setup`). u = cos φ e1 + sin φ e2 is the radial unit
+    vector: r = o + R u + rise s a, t = α (cos φ e2 − sin φ e1) + β a, n = −u, b = t × n.
+    """
+    phi = g[4] + g[5] * s
+    c, si = math.cos(phi), math.sin(phi)
+    rad, h, al, be = g[3], g[6] * s, g[7], g[8]
+    for i in range(3):
+        e1, e2, a = g[9 + i], g[12 + i], g[15 + i]
+        u = c * e1 + si * e2
+        r[i] = g[i] + rad * u + h * a
+        R[i, 0] = al * (c * e2 - si * e1) + be * a
+        R[i, 1] = -u
+    for i in range(3):
+        j, k = (i + 1) % 3, (i + 2) % 3
+        R[i, 2] = R[j, 0] * R[k, 1] - R[k, 0] * R[j, 1]
 
 
 class _Coil(Path):
@@ -64,6 +87,24 @@ class _Coil(Path):
         self._ax, self._ay, self._az = (float(v) for v in a)
         self._e1x, self._e1y, self._e1z = (float(v) for v in e1)
         self._e2x, self._e2y, self._e2z = (float(v) for v in e2)
+        # (19,) everything _coil_frame needs, in its order
+        self._geometry = readonly(
+            np.array(
+                (
+                    *self.center,
+                    self.radius,
+                    self.start_angle,
+                    omega,
+                    rise,
+                    self._alpha,
+                    self._beta,
+                    *e1,
+                    *e2,
+                    *a,
+                ),
+                dtype=np.float64,
+            )
+        )
 
     @property
     def length(self) -> float:
@@ -98,25 +139,12 @@ class _Coil(Path):
         )
 
     def frame_at(self, s: float) -> tuple[FloatArray, FloatArray]:
-        s = clamp_s(s)
-        phi = self.start_angle + self._omega * s
-        c, si = math.cos(phi), math.sin(phi)
-        R, h, al, be = self.radius, self._rise * s, self._alpha, self._beta
-        e1x, e1y, e1z = self._e1x, self._e1y, self._e1z
-        e2x, e2y, e2z = self._e2x, self._e2y, self._e2z
-        ax, ay, az = self._ax, self._ay, self._az
-        ux, uy, uz = c * e1x + si * e2x, c * e1y + si * e2y, c * e1z + si * e2z
-        return scalar_frame(
-            self._ox + R * ux + h * ax,
-            self._oy + R * uy + h * ay,
-            self._oz + R * uz + h * az,
-            (
-                al * (c * e2x - si * e1x) + be * ax,
-                al * (c * e2y - si * e1y) + be * ay,
-                al * (c * e2z - si * e1z) + be * az,
-            ),
-            (-ux, -uy, -uz),
-        )
+        r, R = np.empty(3), np.empty((3, 3))
+        _coil_frame(self._geometry, clamp_s(s), r, R)
+        return r, R
+
+    def frame_into(self, s: float, r_out: FloatArray, R_out: FloatArray) -> None:
+        _coil_frame(self._geometry, clamp_s(s), r_out, R_out)
 
     def curvature(self, s: float) -> float:
         clamp_s(s)

@@ -56,6 +56,13 @@ class Line(Path):
         r = np.array((self._sx + s * self._dx, self._sy + s * self._dy, self._sz + s * self._dz))
         return r, self._R.copy()
 
+    def frame_into(self, s: float, r_out: FloatArray, R_out: FloatArray) -> None:
+        s = clamp_s(s)
+        r_out[0] = self._sx + s * self._dx
+        r_out[1] = self._sy + s * self._dy
+        r_out[2] = self._sz + s * self._dz
+        R_out[:] = self._R
+
     def curvature(self, s: float) -> float:
         clamp_s(s)
         return 0.0

@@ -75,6 +75,19 @@ def test_frames_orthonormal_right_handed(path: Path) -> None:
         assert np.allclose(R[:, 0], path.tangent(float(si)), atol=1e-15)
 
 
+def test_frame_into_equals_frame_at(path: Path) -> None:
+    """The per-tick form (into caller buffers, reused) gives frame_at's values exactly,
+    clamps s the same way and refuses NaN."""
+    r_out, R_out = np.full(3, np.nan), np.full((3, 3), np.nan)
+    for si in [*np.random.default_rng(7).uniform(0, 1, 50), -0.5, 0.0, 1.0, 1.5]:
+        path.frame_into(float(si), r_out, R_out)
+        r, R = path.frame_at(float(si))
+        np.testing.assert_array_equal(r_out, r)
+        np.testing.assert_array_equal(R_out, R)
+    with pytest.raises(ValueError):
+        path.frame_into(float("nan"), r_out, R_out)
+
+
 def test_scalar_matches_vectorised(path: Path) -> None:
     s = np.random.default_rng(2).uniform(0, 1, 50)
     P = path.positions(s)
