@@ -4,6 +4,10 @@ A push has a direction in the base frame or in the path's TNB frame (at the robo
 path parameter), a magnitude [N], raised-cosine ramps at both ends, and an optional tremor:
 a smooth random force of the given rms on every axis (a sum of sinusoids between 0.5 and
 6 Hz with phases from the seed, so runs are deterministic).
+
+:meth:`ForceSchedule.force` runs on every 1 kHz tick, so the pushes are flattened once into
+one float64 table and evaluated by the compiled kernel :func:`push_force` (numba) in a single
+call; ``tests/test_forces.py`` checks it against the plain-Python algorithm.
 """
 
 from __future__ import annotations
@@ -12,6 +16,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+
+# Columns of the push table that :func:`push_force` reads, one row per push (sorted by start):
+# start [s], end [s], effective ramp [s] (clipped to half the window), magnitude [N],
+# tremor rms [N], frame (1.0 = TNB, 0.0 = base), unit direction (3), then the tremor's
+# angular frequencies 2π f [rad/s] and phases [rad], each (3, N_TONES) flattened row-major.
+_START, _END, _RAMP, _MAG, _TREMOR, _FRAME, _DIR = range(7)
+_WAVE = _DIR + 3
 
 
 @dataclass(frozen=True)
@@ -24,15 +36,68 @@ class Push:
     ramp_s: float = 0.3
     tremor_n: float = 0.0
 
+    @property
+    def ramp_eff_s(self) -> float:
+        """The ramp actually used [s]: ``ramp_s``, at most half the window."""
+        return min(self.ramp_s, 0.5 * (self.end_s - self.start_s))
+
     def envelope(self, t: float) -> float:
         """0 outside the window, 1 on its plateau, raised-cosine ramps between."""
-        if t <= self.start_s or t >= self.end_s:
-            return 0.0
-        ramp = min(self.ramp_s, 0.5 * (self.end_s - self.start_s))
-        if ramp <= 0:
-            return 1.0
-        x = min(t - self.start_s, self.end_s - t) / ramp
-        return 1.0 if x >= 1.0 else 0.5 - 0.5 * math.cos(math.pi * x)
+        return float(_envelope(t, self.start_s, self.end_s, self.ramp_eff_s))
+
+
+@njit(cache=True)
+def _envelope(t, start, end, ramp):  # pragma: no cover - compiled
+    """0 outside (start, end), 1 on the plateau, raised-cosine ramps of ``ramp`` [s]."""
+    if t <= start or t >= end:
+        return 0.0
+    if ramp <= 0:
+        return 1.0
+    x = min(t - start, end - t) / ramp
+    return 1.0 if x >= 1.0 else 0.5 - 0.5 * math.cos(math.pi * x)
+
+
+@njit(cache=True)
+def push_force(t, R_tnb, table, out):  # pragma: no cover - compiled
+    """Sum of the pushes' forces (3,) [N] at time t [s], written to out.
+
+    R_tnb (3, 3): TNB frame (columns t, n, b) that turns a TNB-frame direction into the
+    base frame; table (K, 9 + 6 N): one row per push, columns as described at the top of
+    :mod:`app.forces`. Each active push adds envelope · magnitude · direction and, with
+    tremor, envelope · tremor · sqrt(2/N) · Σ_tones sin(ω t + φ) on every axis.
+    """
+    n_tones = (table.shape[1] - _WAVE) // 6
+    amp = math.sqrt(2.0 / n_tones)  # unit-rms sum of N sinusoids: amplitude sqrt(2/N) each
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = 0.0
+    for k in range(table.shape[0]):
+        row = table[k]
+        env = _envelope(t, row[_START], row[_END], row[_RAMP])
+        if env == 0.0:
+            continue
+        dx = row[_DIR]
+        dy = row[_DIR + 1]
+        dz = row[_DIR + 2]
+        if row[_FRAME] != 0.0:
+            ex = R_tnb[0, 0] * dx + R_tnb[0, 1] * dy + R_tnb[0, 2] * dz
+            ey = R_tnb[1, 0] * dx + R_tnb[1, 1] * dy + R_tnb[1, 2] * dz
+            ez = R_tnb[2, 0] * dx + R_tnb[2, 1] * dy + R_tnb[2, 2] * dz
+            dx, dy, dz = ex, ey, ez
+        c = env * row[_MAG]
+        out[0] += c * dx
+        out[1] += c * dy
+        out[2] += c * dz
+        tremor = row[_TREMOR]
+        if tremor > 0:
+            a = env * tremor * amp
+            for i in range(3):
+                w0 = _WAVE + i * n_tones  # ω of axis i
+                p0 = _WAVE + (3 + i) * n_tones  # φ of axis i
+                s = 0.0
+                for j in range(n_tones):
+                    s += math.sin(row[w0 + j] * t + row[p0 + j])
+                out[i] += a * s
 
 
 class ForceSchedule:
@@ -42,13 +107,25 @@ class ForceSchedule:
 
     def __init__(self, pushes: list[Push], seed: int = 0) -> None:
         self.pushes = sorted(pushes, key=lambda p: p.start_s)
+        k = len(self.pushes)
         rng = np.random.default_rng(seed + 104729)
-        self._dirs = []
-        for p in self.pushes:
+        self._freq = rng.uniform(0.5, 6.0, size=(k, 3, self.N_TONES))
+        self._phase = rng.uniform(0, 2 * math.pi, size=(k, 3, self.N_TONES))
+        n3 = 3 * self.N_TONES
+        table = np.empty((k, _WAVE + 2 * n3))
+        for i, p in enumerate(self.pushes):
             d = np.asarray(p.direction, dtype=float)
-            self._dirs.append(d / np.linalg.norm(d))
-        self._freq = rng.uniform(0.5, 6.0, size=(len(self.pushes), 3, self.N_TONES))
-        self._phase = rng.uniform(0, 2 * math.pi, size=(len(self.pushes), 3, self.N_TONES))
+            table[i, _START] = p.start_s
+            table[i, _END] = p.end_s
+            table[i, _RAMP] = p.ramp_eff_s
+            table[i, _MAG] = p.magnitude_n
+            table[i, _TREMOR] = p.tremor_n
+            table[i, _FRAME] = 1.0 if p.frame == "tnb" else 0.0
+            table[i, _DIR : _DIR + 3] = d / np.linalg.norm(d)
+        table[:, _WAVE : _WAVE + n3] = (2 * math.pi * self._freq).reshape(k, n3)
+        table[:, _WAVE + n3 :] = self._phase.reshape(k, n3)
+        table.flags.writeable = False
+        self._table = table
         self._zero = np.zeros(3)
         self._zero.flags.writeable = False
         self._first_start = min((p.start_s for p in self.pushes), default=0.0)
@@ -64,20 +141,9 @@ class ForceSchedule:
         The returned array must not be modified (with no push active it is a shared zero)."""
         if not self.pushes or t <= self._first_start or t >= self._last_end:
             return self._zero
-        total = np.zeros(3)
-        for k, p in enumerate(self.pushes):
-            if t <= p.start_s or t >= p.end_s:
-                continue
-            env = p.envelope(t)
-            d = self._dirs[k]
-            if p.frame == "tnb":
-                d = R_tnb @ d
-            total += env * p.magnitude_n * d
-            if p.tremor_n > 0:
-                w = 2 * math.pi * self._freq[k] * t + self._phase[k]
-                # unit-rms sum of N sinusoids: amplitude sqrt(2/N) each
-                total += env * p.tremor_n * math.sqrt(2.0 / self.N_TONES) * np.sin(w).sum(axis=1)
-        return total
+        out = np.empty(3)
+        push_force(t, R_tnb, self._table, out)
+        return out
 
     def active(self, t: float) -> bool:
         return any(p.start_s < t < p.end_s for p in self.pushes)
