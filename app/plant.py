@@ -16,13 +16,23 @@ from assets import FT_FORCE_SENSOR, SCENE_XML, TCP_SITE, TOOL_BODY
 
 
 @njit(cache=True)
-def _push_at_tcp(xfrc, p_tcp, p_com, f):  # pragma: no cover - compiled
-    """xfrc (6,) = [f; (p_tcp − p_com) × f]: force f at the TCP as a wrench at the CoM."""
+def _apply_inputs(xfrc, p_tcp, p_com, f, ctrl, tau):  # pragma: no cover - compiled
+    """ctrl[:6] = tau, and xfrc (6,) = [f; (p_tcp − p_com) × f]: the human's force f at the
+    TCP as a wrench at the tool's CoM."""
+    for i in range(6):
+        ctrl[i] = tau[i]
     lx, ly, lz = p_tcp[0] - p_com[0], p_tcp[1] - p_com[1], p_tcp[2] - p_com[2]
     xfrc[0], xfrc[1], xfrc[2] = f[0], f[1], f[2]
     xfrc[3] = ly * f[2] - lz * f[1]
     xfrc[4] = lz * f[0] - lx * f[2]
     xfrc[5] = lx * f[1] - ly * f[0]
+
+
+@njit(cache=True)
+def _ft_reading(ft, bias, noise, k, out):  # pragma: no cover - compiled
+    """out (3,) = (ft + bias) + noise[k]: the true reading with its bias and white noise."""
+    for i in range(3):
+        out[i] = (ft[i] + bias[i]) + noise[k, i]
 
 
 @njit(cache=True)
@@ -78,6 +88,7 @@ class Plant:
         """Views into MjData used every tick (MjData's buffers do not move)."""
         d = self.data
         self._qpos = d.qpos
+        self._q_arm = d.qpos[:6]
         self._ft = d.sensordata[self.ft_adr : self.ft_adr + 3]
         self._xfrc = d.xfrc_applied[self.tool_id]
         self._p_tcp = d.site_xpos[self.tcp_id]
@@ -99,7 +110,9 @@ class Plant:
             self._noise = self._rng.normal(0.0, sigma, size=(self.NOISE_BLOCK, 3))
             i = 0
         self._noise_i = i + 1
-        return self._ft + self._bias + self._noise[i]
+        out = np.empty(3)
+        _ft_reading(self._ft, self._bias, self._noise, i, out)
+        return out
 
     # -- what the world does -------------------------------------------------------------
     def set_push(self, f_world: np.ndarray) -> None:
@@ -108,8 +121,7 @@ class Plant:
 
     def step(self, tau: np.ndarray) -> None:
         """Apply joint torques τ (6,) [N m] (saturated by the drives) for one period."""
-        _push_at_tcp(self._xfrc, self._p_tcp, self._p_com, self.push)
-        self._ctrl[:6] = tau
+        _apply_inputs(self._xfrc, self._p_tcp, self._p_com, self.push, self._ctrl, tau)
         mujoco.mj_step(self.model, self.data)
         self.time += self.dt
 
@@ -151,7 +163,8 @@ class Plant:
     # -- truth, for logging only -----------------------------------------------------------
     @property
     def q_true(self) -> np.ndarray:
-        return self._qpos[:6]
+        """Joint angles (6,) [rad], unquantised (a view into the simulator's state)."""
+        return self._q_arm
 
     @property
     def tcp_true(self) -> np.ndarray:

@@ -23,7 +23,8 @@ class AdaptiveAdmittance:
         self.params = params or AdmittanceParams()
         self.v = 0.0  # commanded speed along the tangent [m/s]
         self.c = self.params.c_max  # current damping [N s/m]
-        self._alpha_key = (0.0, 0.0)
+        self._alpha_dt = 0.0  # (dt, tau) the lag coefficient below was computed for
+        self._alpha_tau = 0.0
         self._alpha = 0.0
 
     def set_params(self, params: AdmittanceParams) -> None:
@@ -47,12 +48,14 @@ class AdaptiveAdmittance:
         1/gain); the time constant is unchanged.
         """
         p = self.params
-        f_sat = max(-p.f_bar, min(p.f_bar, f))
-        self.c = self.damping(f_sat)
-        v_target = gain * f_sat / self.c
+        f_bar = p.f_bar
+        f_sat = f_bar if f > f_bar else (-f_bar if f < -f_bar else f)
+        f_hat = abs(f_sat) / f_bar  # (17), ≤ 1 after the saturation
+        c = (p.c_min - p.c_max) * f_hat + p.c_max  # (18)
+        self.c = c
         # exact discretisation of the first-order lag v̇ = (v_target − v) / tau
-        if (dt, p.tau) != self._alpha_key:
-            self._alpha_key = (dt, p.tau)
+        if dt != self._alpha_dt or p.tau != self._alpha_tau:
+            self._alpha_dt, self._alpha_tau = dt, p.tau
             self._alpha = 1.0 - math.exp(-dt / p.tau)
-        self.v += self._alpha * (v_target - self.v)
+        self.v += self._alpha * (gain * f_sat / c - self.v)
         return self.v

@@ -92,11 +92,8 @@ class ForceConditioner:
         self._tare_sum = np.zeros(3)
         self._tare_n = 0
         self._tare_needed = max(1, round(self.params.tare_s / dt))
+        self.tared = False  # True once the bias is estimated
         self.f_ext = np.zeros(3)  # base frame [N]
-
-    @property
-    def tared(self) -> bool:
-        return self._tare_n >= self._tare_needed
 
     def set_params(self, params: ConditioningParams) -> None:
         if params.cutoff_hz != self.params.cutoff_hz:
@@ -109,6 +106,7 @@ class ForceConditioner:
         """Start a new bias estimate (tool must be at rest and untouched)."""
         self._tare_sum[:] = 0.0
         self._tare_n = 0
+        self.tared = False
         self.filter.reset()
         self.f_ext = np.zeros(3)
 
@@ -122,13 +120,14 @@ class ForceConditioner:
         Returns:
             f_ext (3,) in the base frame [N]; zero while taring.
         """
-        load_base = self.tool_mass * (a_tool - GRAVITY)  # m (a − g), base frame
         if not self.tared:
             # untouched: reading = R^T m (a − g) + bias  →  bias = reading − R^T load
+            load_base = self.tool_mass * (a_tool - GRAVITY)  # m (a − g), base frame
             self._tare_sum += reading - R_base_ft.T @ load_base
             self._tare_n += 1
-            if self.tared:
+            if self._tare_n >= self._tare_needed:
                 self.bias = self._tare_sum / self._tare_n
+                self.tared = True
             return self.f_ext
         flt = self.filter
         out = np.empty(3)

@@ -17,7 +17,7 @@ from controllers.constraints import ConstraintMonitor
 from controllers.encoder import VelocityEstimator
 from controllers.errors import ControllerConfigError
 from controllers.inner_loop import InnerLoop
-from controllers.kernels import clip_symmetric, minus_jt_force
+from controllers.kernels import clip_symmetric, difference_quotient, minus_jt_force
 from controllers.nominal_model import NominalModel
 from controllers.outer_loop import Mode, OuterLoop
 from controllers.params import ControllerParams
@@ -163,8 +163,7 @@ class DualLoopController:
                 )
             outer.step(f_ext, dt, self.gain_fwd, self.gain_bwd)
         dr_d = outer.dr_d
-        self.a_tool = (dr_d - self._dr_d_prev) / dt
-        self._dr_d_prev = dr_d
+        difference_quotient(dr_d, self._dr_d_prev, dt, self.a_tool)  # commanded tool accel.
         reference = self.reference
         target = reference.step(q, model.J, model.p_base_tcp, model.R_base_tcp, outer.r_d, dr_d, dt)
         if sup.tracking_tick(reference.e_norm, target.q, outer.s):
@@ -187,7 +186,7 @@ class DualLoopController:
         """Yielding (reference = measured angles) or a joint move (approach, recovery)."""
         sup = self.supervisor
         tgt = self.reference.target
-        self.a_tool = np.zeros(3)
+        self.a_tool[:] = 0.0
         if sup.phase == Phase.YIELDING:
             tgt.q, tgt.dq, tgt.ddq = q.copy(), np.zeros(6), np.zeros(6)
             f_norm = float(np.sqrt(f_ext @ f_ext))
@@ -198,7 +197,7 @@ class DualLoopController:
         if sup.phase == Phase.TRACKING:  # the move just ended: resume on the path
             self.outer.set_path(self.outer.path, sup.s_resume)
             self.reference.reset(tgt.q)
-            self._dr_d_prev = np.zeros(3)
+            self._dr_d_prev[:] = 0.0
         return self._torque(q, dq, f_ext)
 
     def begin_approach(

@@ -18,17 +18,20 @@ from numba import njit
 
 @njit(cache=True)
 def smc_torque(
-    e, de, ddq_d, M, h, f, lambda0, lambda1, c1, ks, dbar, kappa, u1, eta, sigma, dt, tau
+    q, q_d, dq, dq_d, ddq_d, M, h, f, lambda0, lambda1, c1, ks, dbar, kappa, u1, eta, sigma, dt, tau
 ):  # pragma: no cover - compiled
     """Modified SMC, eqs. (3)-(7); updates u1, eta, sigma and writes tau in place.
 
-    e = q̃, de = q̃̇ (6,); M (6, 6); h = C0 q̇ + G0 (6,); f = F0 (6,).
+    q, q_d, dq, dq_d, ddq_d (6,): measured and desired angles and rates, desired
+    accelerations; M (6, 6); h = C0 q̇ + G0 (6,); f = F0 (6,).
     """
     a = np.empty(6)
     na = 0.0
     for i in range(6):
-        sigma[i] = de[i] + c1[i] * e[i] + eta[i]  # (3)
-        a[i] = ddq_d[i] - c1[i] * de[i] + lambda0[i] * u1[i]
+        e = q[i] - q_d[i]  # q̃
+        de = dq[i] - dq_d[i]  # q̃̇
+        sigma[i] = de + c1[i] * e + eta[i]  # (3)
+        a[i] = ddq_d[i] - c1[i] * de + lambda0[i] * u1[i]
         na += a[i] * a[i]
     dbar_s = dbar + kappa * math.sqrt(na)  # (7)
     for i in range(6):
@@ -232,6 +235,14 @@ def condition_force(
 
 
 @njit(cache=True)
+def difference_quotient(x, x_prev, dt, out):  # pragma: no cover - compiled
+    """out = (x − x_prev) / dt, then x_prev ← x; in place."""
+    for i in range(x.shape[0]):
+        out[i] = (x[i] - x_prev[i]) / dt
+        x_prev[i] = x[i]
+
+
+@njit(cache=True)
 def velocity_step(q, q_prev, dq, alpha, dt):  # pragma: no cover - compiled
     """Low-passed backward difference, in place."""
     for i in range(q.shape[0]):
@@ -300,6 +311,14 @@ def friction(viscous, coulomb, eps, dq, out):  # pragma: no cover - compiled
     """F0(q̇) = b0 q̇ + Fc0 tanh(q̇/ε), in place."""
     for i in range(dq.shape[0]):
         out[i] = viscous[i] * dq[i] + coulomb[i] * math.tanh(dq[i] / eps)
+
+
+@njit(cache=True)
+def finish_dynamics(M, viscous, coulomb, eps, dq, f):  # pragma: no cover - compiled
+    """After Pinocchio's pass: symmetrize M (6, 6) from its upper triangle, and write the
+    nominal friction F0(q̇) (6,) into f, in place."""
+    symmetrize_upper(M)
+    friction(viscous, coulomb, eps, dq, f)
 
 
 @njit(cache=True)

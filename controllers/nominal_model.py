@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from controllers.errors import ModelError
-from controllers.kernels import friction, symmetrize_upper
+from controllers.kernels import finish_dynamics
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -22,7 +22,9 @@ LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 class NominalModel:
     """Pinocchio model of the arm plus the tool, evaluated at the measured state.
 
-    Call :meth:`update` once per tick with the encoder readings; then read the attributes:
+    Call :meth:`update` once per tick with the encoder readings; then read the attributes
+    (M, h, p_base_tcp, R_base_tcp and R_base_ft are views into Pinocchio's data, updated in
+    place by every call; copy them to keep a value):
 
     - ``M``  (6, 6) joint-space inertia M0(q), armature included [kg m^2]
     - ``h``  (6,)   C0(q, q̇) q̇ + G0(q) [N m]
@@ -85,38 +87,40 @@ class NominalModel:
         self.ft_id = self.model.getFrameId(ft_frame)
         self.q_lower = self.model.lowerPositionLimit.copy()  # (6,) [rad]
         self.q_upper = self.model.upperPositionLimit.copy()  # (6,) [rad]
-        self.M = np.zeros((6, 6))
-        self.h = np.zeros(6)
         self.f = np.zeros(6)
         self.J = np.zeros((6, 6))
-        self.p_base_tcp = np.zeros(3)
-        self.R_base_tcp = np.eye(3)
-        self.R_base_ft = np.eye(3)
         self._scratch = self.model.createData()
         f_tcp, f_ft = self.model.frames[self.tcp_id], self.model.frames[self.ft_id]
         self._ft_is_tcp_aligned = bool(
             f_tcp.parentJoint == f_ft.parentJoint
             and np.allclose(f_tcp.placement.rotation, f_ft.placement.rotation, atol=1e-15)
         )
+        self._bind_views()
+
+    def _bind_views(self) -> None:
+        """Point M, h, p_base_tcp, R_base_tcp (and R_base_ft) at Pinocchio's own buffers.
+
+        ``data.M``, ``data.nle`` and the placements in ``data.oMf`` are views into memory
+        that Pinocchio updates in place, so they are bound once instead of every tick."""
+        data = self.data
+        self.M = data.M
+        self.h = data.nle
+        tcp = data.oMf[self.tcp_id]
+        self.p_base_tcp = tcp.translation
+        self.R_base_tcp = tcp.rotation
+        ft = tcp if self._ft_is_tcp_aligned else data.oMf[self.ft_id]
+        self.R_base_ft = ft.rotation
 
     def update(self, q: np.ndarray, dq: np.ndarray) -> NominalModel:
         """Evaluate dynamics and kinematics at joint angles q [rad] and rates dq [rad/s]."""
         model, data = self.model, self.data
         pin.computeAllTerms(model, data, q, dq)
-        M = data.M
-        symmetrize_upper(M)  # Pinocchio fills the upper triangle only
-        self.M = M
-        self.h = data.nle
-        friction(self.viscous, self.coulomb, self.coulomb_eps, dq, self.f)
+        # Pinocchio fills M's upper triangle only; F0(q̇) in the same compiled call
+        finish_dynamics(self.M, self.viscous, self.coulomb, self.coulomb_eps, dq, self.f)
         # getFrameJacobian also updates data.oMf[tcp_id] (no updateFramePlacements needed)
         self.J = pin.getFrameJacobian(model, data, self.tcp_id, LWA)
-        tcp = data.oMf[self.tcp_id]
-        self.p_base_tcp = tcp.translation
-        self.R_base_tcp = tcp.rotation
-        if self._ft_is_tcp_aligned:
-            self.R_base_ft = self.R_base_tcp
-        else:
-            self.R_base_ft = pin.updateFramePlacement(model, data, self.ft_id).rotation
+        if not self._ft_is_tcp_aligned:
+            pin.updateFramePlacement(model, data, self.ft_id)
         return self
 
     def gravity(self, q: np.ndarray) -> np.ndarray:

@@ -40,6 +40,8 @@ class OuterLoop:
 
     def __init__(self, path: Path, params: AdmittanceParams | None = None, s0: float = 0.0):
         self.admittance = AdaptiveAdmittance(params)
+        self.r_d = np.zeros(3)  # r_p(s), base frame [m]; updated in place every tick
+        self.R_tnb = np.eye(3)  # (3, 3) columns t, n, b at s; updated in place every tick
         self.set_path(path, s0)
 
     @property
@@ -96,15 +98,15 @@ class OuterLoop:
             f_t, mode = 0.0, Mode.GOAL
         elif s <= 0.0 and f_t < 0.0:
             f_t, mode = 0.0, Mode.START
-        gain = gain_fwd if f_t >= 0.0 else gain_bwd
-        v = self.admittance.step(f_t, dt, gain)
+        adm = self.admittance
+        v = adm.step(f_t, dt, gain_fwd if f_t >= 0.0 else gain_bwd)
         # braking envelope near both ends (and constraint-limited directions)
         L = self.length
         v_fwd = math.sqrt(2.0 * p.a_stop * L * (1.0 - s)) if s < 1.0 else 0.0
         v_bwd = math.sqrt(2.0 * p.a_stop * L * s) if s > 0.0 else 0.0
         if v > v_fwd or v < -v_bwd:
             v = min(max(v, -v_bwd), v_fwd)
-            self.admittance.v = v
+            adm.v = v
         s += v * dt / L
         if s >= 1.0 - 1e-12:
             s = 1.0
@@ -114,8 +116,9 @@ class OuterLoop:
         self.mode = mode
         self.f_t = f_t
         self._set_frame(s)
-        self.dr_d = v * self.R_tnb[:, 0]
+        tx, ty, tz = self._t
+        self.dr_d = np.array((v * tx, v * ty, v * tz))  # ṙ_d = v t(s) [m/s]
 
     def _set_frame(self, s: float) -> None:
-        self.r_d, self.R_tnb = self.path.frame_at(s)  # (3,), (3, 3) columns t, n, b
+        self.path.frame_into(s, self.r_d, self.R_tnb)
         self._t = self.R_tnb[:, 0].tolist()

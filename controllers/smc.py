@@ -61,8 +61,10 @@ class ModifiedSMC(InnerLoop):
         p = self.params
         tau = np.empty(6)
         smc_torque(
-            q - target.q,
-            dq - target.dq,
+            q,
+            target.q,
+            dq,
+            target.dq,
             target.ddq,
             M,
             h,

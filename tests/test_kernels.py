@@ -6,7 +6,15 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from controllers.kernels import cholesky_solve, dls_rates, log3, sigma_min, sym_eigvals
+from controllers.kernels import (
+    cholesky_solve,
+    difference_quotient,
+    dls_rates,
+    finish_dynamics,
+    log3,
+    sigma_min,
+    sym_eigvals,
+)
 
 RNG = np.random.default_rng(5)
 
@@ -49,3 +57,22 @@ def test_sigma_min_and_eigenvalues_match_numpy():
         assert sigma_min(J) == pytest.approx(np.linalg.svd(J, compute_uv=False)[-1], rel=1e-8)
         A = J + J.T
         np.testing.assert_allclose(np.sort(sym_eigvals(A, 6)), np.linalg.eigvalsh(A), atol=1e-9)
+
+
+def test_finish_dynamics_symmetrizes_and_writes_friction():
+    upper = np.triu(RNG.normal(size=(6, 6)))
+    M = upper.copy()
+    b0, fc0, dq = RNG.uniform(0.1, 2, 6), RNG.uniform(0.1, 5, 6), RNG.normal(scale=0.05, size=6)
+    f = np.full(6, np.nan)
+    finish_dynamics(M, b0, fc0, 0.02, dq, f)
+    np.testing.assert_array_equal(M, upper + np.triu(upper, 1).T)
+    np.testing.assert_allclose(f, b0 * dq + fc0 * np.tanh(dq / 0.02), rtol=1e-14)
+
+
+def test_difference_quotient_and_shift():
+    x, prev = RNG.normal(size=3), RNG.normal(size=3)
+    expected = (x - prev) / 1e-3
+    out = np.zeros(3)
+    difference_quotient(x, prev, 1e-3, out)
+    np.testing.assert_array_equal(out, expected)
+    np.testing.assert_array_equal(prev, x)
