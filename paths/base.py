@@ -156,18 +156,3 @@ class Path(abc.ABC):
         if not np.all(np.isfinite(p)):
             raise ValueError("points must be finite")
         return closest(self, p)
-
-
-def scalar_frame(
-    px: float, py: float, pz: float, t: tuple[float, float, float], n: tuple[float, float, float]
-) -> tuple[FloatArray, FloatArray]:
-    """Build (r (3,), R (3, 3)) from scalar components; b = t x n."""
-    tx, ty, tz = t
-    nx, ny, nz = n
-    return np.array((px, py, pz)), np.array(
-        (
-            (tx, nx, ty * nz - tz * ny),
-            (ty, ny, tz * nx - tx * nz),
-            (tz, nz, tx * ny - ty * nx),
-        )
-    )

@@ -7,20 +7,75 @@ D. Zheng, Y. Liu, "Computation of rotation minimizing frames", ACM TOG 27(1),
 between the two neighbouring nodes, projected onto the plane perpendicular to
 the *exact* tangent at the query point and normalised. The result is an
 orthonormal, right-handed frame whose normal is continuous in s.
+
+The scalar look-up (:func:`rmf_normal`, with :func:`interval_index` and
+:func:`store_frame`) is compiled with numba and inlined into the per-tick
+``frame_into`` kernels of :mod:`paths.spline` and :mod:`paths.polyline`.
+numba's on-disk cache does not notice edits to these three in the kernels that
+inline them: after changing one, delete the ``paths/__pycache__/*.nbi`` and
+``*.nbc`` files (or touch spline.py and polyline.py).
 """
 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 
 FloatArray = npt.NDArray[np.float64]
 
 #: Below this curvature [1/m] the Frenet normal is considered undefined.
 CURVATURE_EPS = 1e-6
+
+
+@njit(cache=True, inline="always")
+def interval_index(a, x):  # pragma: no cover - compiled
+    """Index j of the interval a[j] <= x < a[j + 1] of the increasing a (M,), M >= 2,
+    clamped to [0, M - 2] (``bisect.bisect_right(a, x) - 1``, clamped)."""
+    lo, hi = 0, a.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if x < a[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    j = lo - 1
+    if j < 0:
+        return 0
+    if j > a.shape[0] - 2:
+        return a.shape[0] - 2
+    return j
+
+
+@njit(cache=True, inline="always")
+def rmf_normal(s_nodes, normals, s, tx, ty, tz):  # pragma: no cover - compiled
+    """Unit RMF normal (nx, ny, nz) at ``s`` from the node table s_nodes (M,) and
+    normals (3M,) (the (M, 3) node normals, row-major): linear interpolation
+    between the neighbouring nodes, projected ⟂ to the unit tangent (tx, ty, tz)
+    and normalised."""
+    j = interval_index(s_nodes, s)
+    s0 = s_nodes[j]
+    w = (s - s0) / (s_nodes[j + 1] - s0)
+    a, b = 3 * j, 3 * j + 3
+    nx = normals[a] + w * (normals[b] - normals[a])
+    ny = normals[a + 1] + w * (normals[b + 1] - normals[a + 1])
+    nz = normals[a + 2] + w * (normals[b + 2] - normals[a + 2])
+    d = nx * tx + ny * ty + nz * tz
+    nx, ny, nz = nx - d * tx, ny - d * ty, nz - d * tz
+    nr = math.sqrt(nx * nx + ny * ny + nz * nz)
+    return nx / nr, ny / nr, nz / nr
+
+
+@njit(cache=True, inline="always")
+def store_frame(tx, ty, tz, nx, ny, nz, R):  # pragma: no cover - compiled
+    """Write the frame [t n b] (columns, b = t x n) into R (3, 3) in place."""
+    R[0, 0], R[1, 0], R[2, 0] = tx, ty, tz
+    R[0, 1], R[1, 1], R[2, 1] = nx, ny, nz
+    R[0, 2] = ty * nz - tz * ny
+    R[1, 2] = tz * nx - tx * nz
+    R[2, 2] = tx * ny - ty * nx
 
 
 def reference_normal(t: FloatArray) -> FloatArray:
@@ -112,21 +167,19 @@ def double_reflection(x: FloatArray, t: FloatArray, n0: FloatArray) -> FloatArra
 class RMFTable:
     """Precomputed RMF normals on strictly increasing nodes ``s_nodes`` (M,).
 
-    Query with :meth:`normal` (scalar, pure ``math``) or :meth:`normals`
-    (vectorised). The tangent passed at query time must be the exact unit
-    tangent of the curve at that s.
+    Query with :meth:`normal` (scalar, the compiled :func:`rmf_normal`) or
+    :meth:`normals` (vectorised). The tangent passed at query time must be the
+    exact unit tangent of the curve at that s.
     """
 
-    __slots__ = ("_m", "_n", "_n_list", "_s", "_s_list")
+    __slots__ = ("_m", "_n", "_s")
 
     def __init__(self, s_nodes: FloatArray, x: FloatArray, t: FloatArray, n0: FloatArray) -> None:
         self._s = np.ascontiguousarray(s_nodes, dtype=np.float64)  # (M,)
         self._n = double_reflection(x, t, n0)  # (M, 3)
         self._s.flags.writeable = False
         self._n.flags.writeable = False
-        self._s_list: list[float] = self._s.tolist()
-        self._n_list: list[list[float]] = self._n.tolist()
-        self._m = len(self._s_list)
+        self._m = self._s.size
 
     @property
     def nodes(self) -> FloatArray:
@@ -140,23 +193,8 @@ class RMFTable:
 
     def normal(self, s: float, tx: float, ty: float, tz: float) -> tuple[float, float, float]:
         """Unit normal at ``s`` perpendicular to the unit tangent (tx, ty, tz)."""
-        sl = self._s_list
-        j = bisect_right(sl, s) - 1
-        if j < 0:
-            j = 0
-        elif j > self._m - 2:
-            j = self._m - 2
-        s0 = sl[j]
-        w = (s - s0) / (sl[j + 1] - s0)
-        a = self._n_list[j]
-        b = self._n_list[j + 1]
-        nx = a[0] + w * (b[0] - a[0])
-        ny = a[1] + w * (b[1] - a[1])
-        nz = a[2] + w * (b[2] - a[2])
-        d = nx * tx + ny * ty + nz * tz
-        nx, ny, nz = nx - d * tx, ny - d * ty, nz - d * tz
-        nr = math.sqrt(nx * nx + ny * ny + nz * nz)
-        return nx / nr, ny / nr, nz / nr
+        nx, ny, nz = rmf_normal(self._s, self._n.reshape(-1), s, tx, ty, tz)
+        return float(nx), float(ny), float(nz)
 
     def normals(self, s: FloatArray, t: FloatArray) -> FloatArray:
         """(N, 3) unit normals at ``s`` (N,) for unit tangents ``t`` (N, 3)."""

@@ -12,23 +12,80 @@ a full reversal (θ ≈ π) cannot be blended and raises PathError.
 Arc length is exact piecewise (lines + arcs). The frame is a rotation-minimising
 frame (see :mod:`paths.frames`), initial normal = Frenet normal at s = 0 if the
 path starts on an arc, otherwise the world -z reference normal.
+
+The scalar evaluation (``frame_at``/``frame_into``, ``position``, ``tangent``,
+``curvature``) is one compiled kernel family (:func:`_polyline_eval`,
+:func:`_polyline_frame`) reading two read-only tables packed once in the
+constructor (:attr:`Polyline._kf`, :attr:`Polyline._ki`, see
+:func:`_polyline_tables`); the vectorised methods use numpy.
 """
 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from ._validate import FloatArray, as_float, as_points, readonly
-from .base import Path, clamp_s, clamp_s_array, scalar_frame
+from .base import Path, clamp_s, clamp_s_array
 from .errors import PathError
-from .frames import RMFTable, initial_normal
+from .frames import RMFTable, initial_normal, interval_index, rmf_normal, store_frame
 
 _ARC_NODE_STEP = math.pi / 60.0  # RMF table spacing on arcs [rad]
 _COARSE_ARC_STEP = math.pi / 16.0  # closest-point coarse sampling on arcs [rad]
+
+
+@njit(cache=True, inline="always")
+def _polyline_tables(kf, ki):  # pragma: no cover - compiled
+    """Views of the packed tables of a polyline with J pieces and M RMF nodes.
+
+    ki (2,) int64: J, M. kf (1 + (J + 1) + 10J + 4M,) float64: L [m]; piece start
+    arc lengths with L appended (J + 1,) [m]; per piece (10J, i.e. (J, 10)
+    row-major) origin (line start / arc centre) [m] (3), U (line direction / arc
+    u1) (3), W (arc w1 / 0) (3), radius [m] (0 for lines); RMF node s (M,); RMF
+    normals (3M, i.e. (M, 3) row-major).
+    Returns (L, bounds (J + 1,), piece (10J,), rmf s (M,), rmf normals (3M,)).
+    """
+    n, m = ki[0], ki[1]
+    o = 2 + 11 * n
+    return kf[0], kf[1 : 2 + n], kf[2 + n : o], kf[o : o + m], kf[o + m : o + 4 * m]
+
+
+@njit(cache=True, inline="always")
+def _polyline_eval(kf, ki, s):  # pragma: no cover - compiled
+    """(position (3-tuple) [m], unit tangent (3-tuple), curvature [1/m] (0 on
+    lines)) at clamped s (the tables: :func:`_polyline_tables`)."""
+    L, bounds, piece, _, _ = _polyline_tables(kf, ki)
+    sig = s * L
+    j = interval_index(bounds, sig)
+    p = piece[10 * j : 10 * j + 10]
+    o0, o1, o2 = p[0], p[1], p[2]
+    u0, u1, u2 = p[3], p[4], p[5]
+    w0, w1, w2 = p[6], p[7], p[8]
+    r = p[9]
+    loc = sig - bounds[j]
+    if r == 0.0:
+        return (o0 + loc * u0, o1 + loc * u1, o2 + loc * u2), (u0, u1, u2), 0.0
+    phi = loc / r
+    c, si = math.cos(phi), math.sin(phi)
+    pos = (
+        o0 + r * (c * u0 + si * w0),
+        o1 + r * (c * u1 + si * w1),
+        o2 + r * (c * u2 + si * w2),
+    )
+    return pos, (c * w0 - si * u0, c * w1 - si * u1, c * w2 - si * u2), 1.0 / r
+
+
+@njit(cache=True)
+def _polyline_frame(kf, ki, s, r, R):  # pragma: no cover - compiled
+    """r (3,) = r_p(s) [m] and R (3, 3) = [t n b] (RMF normal), in place, for clamped s."""
+    (px, py, pz), (tx, ty, tz), _ = _polyline_eval(kf, ki, s)
+    _, _, _, s_nodes, normal = _polyline_tables(kf, ki)
+    nx, ny, nz = rmf_normal(s_nodes, normal, s, tx, ty, tz)
+    r[0], r[1], r[2] = px, py, pz
+    store_frame(tx, ty, tz, nx, ny, nz, R)
 
 
 class Polyline(Path):
@@ -53,18 +110,17 @@ class Polyline(Path):
         lengths = np.array([p[4] for p in pieces])  # (J,)
         self._L = float(lengths.sum())
         self._start = readonly(np.concatenate(([0.0], np.cumsum(lengths)[:-1])))
-        self._start_list: list[float] = self._start.tolist()
-        self._pieces = [
-            (tuple(o), tuple(u), tuple(w), float(r))
-            for o, u, w, r in zip(
-                self._origin.tolist(), self._U.tolist(), self._W.tolist(), self._rad, strict=True
-            )
-        ]
         s_nodes = self._node_table(lengths, _ARC_NODE_STEP, 4)
         self._coarse = self._node_table(lengths, _COARSE_ARC_STEP, 2)
         x, r1, r2 = self._derivatives(s_nodes)
         t = r1 / np.linalg.norm(r1, axis=1)[:, None]
         self._rmf = RMFTable(s_nodes, x, t, initial_normal(t[0], r2[0], self._L))
+        # the compiled kernels' tables, layout in _polyline_tables
+        piece = np.column_stack((self._origin, self._U, self._W, self._rad))
+        rmf_n = self._rmf.node_normals
+        parts = ([self._L], self._start, [self._L], piece.ravel(), s_nodes, rmf_n.ravel())
+        self._kf = readonly(np.concatenate(parts))
+        self._ki = readonly(np.array((len(pieces), s_nodes.size), dtype=np.int64))
         self._freeze()
 
     @property
@@ -75,24 +131,8 @@ class Polyline(Path):
     def _eval(
         self, s: float
     ) -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
-        """(position, unit tangent, curvature) at clamped s."""
-        sig = s * self._L
-        j = bisect_right(self._start_list, sig) - 1
-        if j < 0:
-            j = 0
-        o, u, w, r = self._pieces[j]
-        loc = sig - self._start_list[j]
-        if r == 0.0:
-            return (o[0] + loc * u[0], o[1] + loc * u[1], o[2] + loc * u[2]), u, 0.0
-        phi = loc / r
-        c, si = math.cos(phi), math.sin(phi)
-        p = (
-            o[0] + r * (c * u[0] + si * w[0]),
-            o[1] + r * (c * u[1] + si * w[1]),
-            o[2] + r * (c * u[2] + si * w[2]),
-        )
-        t = (c * w[0] - si * u[0], c * w[1] - si * u[1], c * w[2] - si * u[2])
-        return p, t, 1.0 / r
+        """(position, unit tangent, curvature) at clamped s (:func:`_polyline_eval`)."""
+        return _polyline_eval(self._kf, self._ki, s)
 
     def position(self, s: float) -> FloatArray:
         return np.array(self._eval(clamp_s(s))[0])
@@ -104,10 +144,12 @@ class Polyline(Path):
         return self._eval(clamp_s(s))[2]
 
     def frame_at(self, s: float) -> tuple[FloatArray, FloatArray]:
-        s = clamp_s(s)
-        p, t, _ = self._eval(s)
-        n = self._rmf.normal(s, t[0], t[1], t[2])
-        return scalar_frame(p[0], p[1], p[2], t, n)
+        r, R = np.empty(3), np.empty((3, 3))
+        _polyline_frame(self._kf, self._ki, clamp_s(s), r, R)
+        return r, R
+
+    def frame_into(self, s: float, r_out: FloatArray, R_out: FloatArray) -> None:
+        _polyline_frame(self._kf, self._ki, clamp_s(s), r_out, R_out)
 
     # ---------------------------------------------------------- vectorised
     def _derivatives(self, s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -143,10 +185,11 @@ class Polyline(Path):
         """(M,) increasing s nodes: piece ends plus arc subdivisions of
         <= ``arc_step`` rad (at least ``min_arc`` per arc)."""
         nodes = [0.0]
+        start = self._start.tolist()
         for j, ln in enumerate(lengths.tolist()):
             r = float(self._rad[j])
             m = 1 if r == 0.0 else max(min_arc, math.ceil(ln / r / arc_step))
-            nodes.extend((self._start_list[j] + ln * (np.arange(1, m + 1) / m)).tolist())
+            nodes.extend((start[j] + ln * (np.arange(1, m + 1) / m)).tolist())
         s_nodes = np.array(nodes) / self._L
         s_nodes[-1] = 1.0
         return readonly(s_nodes[np.concatenate(([True], np.diff(s_nodes) > 1e-15))])

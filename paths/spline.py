@@ -7,34 +7,151 @@ Arc-length parameterisation: every span is split into K u-uniform
 sub-intervals ("nodes"); the arc length of each sub-interval is integrated by
 8-point Gauss–Legendre quadrature. For a query s, u(s) is first estimated by
 cubic Hermite interpolation of the node table (u_j, du/ds_j) and then refined
-by one Newton step on σ(u) - sL = 0, where σ(u) = σ_j + ∫_{u_j}^u ‖r_u‖ du is
-evaluated with 4-point Gauss–Legendre over the (short) remaining interval.
+by safeguarded Newton steps (bisection fallback) on σ(u) - sL = 0, where
+σ(u) = σ_j + ∫_{u_j}^u ‖r_u‖ du is evaluated with 8-point Gauss–Legendre over
+the (short) remaining interval.
 This gives u(s) to ~machine precision, so ‖dr/ds‖ = L to ~1e-12 relative.
 The frame is a rotation-minimising frame on the node table (see
 :mod:`paths.frames`); with natural end conditions the curvature at s = 0 is
 zero, so the initial normal is the world -z reference normal.
+
+The scalar evaluation (``frame_at``/``frame_into``, ``position``, ``tangent``,
+``curvature``) is one compiled kernel family (:func:`_spline_locate`,
+:func:`_spline_eval`, :func:`_spline_frame`) reading two read-only tables packed
+once in the constructor (:attr:`Spline._kf`, :attr:`Spline._ki`, see
+:func:`_spline_tables`); the vectorised methods use numpy.
 """
 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 
 from ._validate import FloatArray, as_points, readonly
-from .base import Path, clamp_s, clamp_s_array, scalar_frame
-from .frames import RMFTable, initial_normal
+from .base import Path, clamp_s, clamp_s_array
+from .frames import RMFTable, initial_normal, interval_index, rmf_normal, store_frame
 
 _GL8_X, _GL8_W = np.polynomial.legendre.leggauss(8)
 _GL8_U, _GL8_WU = (_GL8_X + 1.0) / 2.0, _GL8_W / 2.0  # nodes / weights on [0, 1]
-_GL8 = list(zip(_GL8_U.tolist(), _GL8_WU.tolist(), strict=True))
 _NEWTON_TOL = 1e-6  # stop when the Newton step < tol * sub-interval (error ~ tol² * h)
 _MAX_INV_ITERS = 60  # bisection fallback bound (never reached in practice)
 _MAX_NODES = 1 << 17  # cap on the initial node-table size
 _MAX_INTERVALS = 1 << 19  # cap on the adaptively refined table
+
+
+@njit(cache=True, inline="always")
+def _spline_tables(kf, ki):  # pragma: no cover - compiled
+    """Views of the packed tables of a spline with M nodes and n spans.
+
+    ki (M + 2,) int64: M, n, then the span index of every node (M,).
+    kf (1 + 8M + 17n,) float64: L [m]; node s (M,); per node (4M, i.e. (M, 4)
+    row-major) t0 = local parameter of the node [m], t1 = local parameter of the
+    next node on the same span [m] (last node: t0), du/ds [m], σ = arc length from
+    the start [m]; RMF normals (3M, i.e. (M, 3) row-major); per span (17n, i.e.
+    (n, 17) row-major) the cubic coefficients c0, c1, c2, c3 (3 each, see
+    :func:`natural_cubic_coefficients`) and q0..q4 of ‖r_u‖².
+    Returns (L, s (M,), node (4M,), normal (3M,), span (17n,), span_of_node (M,)).
+    """
+    m, n = ki[0], ki[1]
+    o = 1 + 8 * m
+    return (
+        kf[0],
+        kf[1 : 1 + m],
+        kf[1 + m : 1 + 5 * m],
+        kf[1 + 5 * m : o],
+        kf[o : o + 17 * n],
+        ki[2 : 2 + m],
+    )
+
+
+@njit(cache=True, inline="always")
+def _spline_locate(kf, ki, s):  # pragma: no cover - compiled
+    """(span k, local t [m]) of u(s) for clamped scalar s: Hermite estimate from the
+    node table, then safeguarded Newton (bisection fallback) on σ(t) = sL, with σ
+    by 8-point Gauss–Legendre on the remaining interval."""
+    L, s_nodes, node, _, span, span_of_node = _spline_tables(kf, ki)
+    j = interval_index(s_nodes, s)
+    k = span_of_node[j]
+    s0 = s_nodes[j]
+    ds = s_nodes[j + 1] - s0
+    w = (s - s0) / ds
+    t0, t1 = node[4 * j], node[4 * j + 1]
+    lo, hi = t0, t1
+    m0, m1 = node[4 * j + 2] * ds, node[4 * (j + 1) + 2] * ds
+    w2, w3 = w * w, w * w * w
+    t = (
+        (2 * w3 - 3 * w2 + 1) * t0
+        + (w3 - 2 * w2 + w) * m0
+        + (-2 * w3 + 3 * w2) * t1
+        + (w3 - w2) * m1
+    )
+    if not (lo <= t and t <= hi):
+        t = lo + w * (hi - lo)
+    o = 17 * k + 12
+    q0, q1, q2, q3, q4 = span[o], span[o + 1], span[o + 2], span[o + 3], span[o + 4]
+    target = s * L - node[4 * j + 3]
+    tol = _NEWTON_TOL * (t1 - t0)
+    for _ in range(_MAX_INV_ITERS):
+        span_t = t - t0
+        acc = 0.0
+        for i in range(8):
+            u = t0 + _GL8_U[i] * span_t
+            v = q0 + u * (q1 + u * (q2 + u * (q3 + u * q4)))
+            acc += _GL8_WU[i] * math.sqrt(0.0 if v < 0.0 else v)  # = max(v, 0.0)
+        err = acc * span_t - target
+        if err > 0.0:
+            hi = t
+        else:
+            lo = t
+        v = q0 + t * (q1 + t * (q2 + t * (q3 + t * q4)))
+        g = math.sqrt(0.0 if v < 0.0 else v)
+        tn = t - err / g if g > 0.0 else 0.5 * (lo + hi)
+        if not (lo <= tn and tn <= hi):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= tol:
+            return k, tn
+        t = tn
+    return k, t
+
+
+@njit(cache=True, inline="always")
+def _spline_eval(kf, ki, s):  # pragma: no cover - compiled
+    """(r [m], r_u = dr/du [-], r_uu = d²r/du² [1/m]), 3-tuples, at clamped scalar s
+    (the tables: :func:`_spline_tables`)."""
+    k, t = _spline_locate(kf, ki, s)
+    c = _spline_tables(kf, ki)[4][17 * k : 17 * k + 12]  # c0, c1, c2, c3 of span k
+    a0, a1, a2 = c[0], c[1], c[2]
+    b0, b1, b2 = c[3], c[4], c[5]
+    c0, c1, c2 = c[6], c[7], c[8]
+    d0, d1, d2 = c[9], c[10], c[11]
+    r = (
+        a0 + t * (b0 + t * (c0 + t * d0)),
+        a1 + t * (b1 + t * (c1 + t * d1)),
+        a2 + t * (b2 + t * (c2 + t * d2)),
+    )
+    ru = (
+        b0 + t * (2.0 * c0 + 3.0 * t * d0),
+        b1 + t * (2.0 * c1 + 3.0 * t * d1),
+        b2 + t * (2.0 * c2 + 3.0 * t * d2),
+    )
+    ruu = (2.0 * c0 + 6.0 * t * d0, 2.0 * c1 + 6.0 * t * d1, 2.0 * c2 + 6.0 * t * d2)
+    return r, ru, ruu
+
+
+@njit(cache=True)
+def _spline_frame(kf, ki, s, r, R):  # pragma: no cover - compiled
+    """r (3,) = r_p(s) [m] and R (3, 3) = [t n b] (RMF normal), in place, for clamped s."""
+    (px, py, pz), (x, y, z), _ = _spline_eval(kf, ki, s)
+    g = math.sqrt(x * x + y * y + z * z)
+    tx, ty, tz = x / g, y / g, z / g
+    _, s_nodes, _, normal, _, _ = _spline_tables(kf, ki)
+    nx, ny, nz = rmf_normal(s_nodes, normal, s, tx, ty, tz)
+    r[0], r[1], r[2] = px, py, pz
+    store_frame(tx, ty, tz, nx, ny, nz, R)
 
 
 def natural_cubic_coefficients(pts: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -85,7 +202,6 @@ class Spline(Path):
         n_spans = len(coef)
         self._knots = readonly(knots)
         self._coef = readonly(coef)  # (n, 4, 3)
-        self._coef_list = [tuple(tuple(c) for c in span) for span in coef.tolist()]
         # ‖r_u‖² = q0 + q1 t + q2 t² + q3 t³ + q4 t⁴ per span (n, 5)
         b, c, d = coef[:, 1], coef[:, 2], coef[:, 3]
         dot = lambda x, y: np.einsum("ij,ij->i", x, y)  # noqa: E731
@@ -100,7 +216,6 @@ class Spline(Path):
             axis=1,
         )
         self._q = readonly(q)
-        self._q_list: list[tuple[float, ...]] = [tuple(r) for r in q.tolist()]
         k_sub = max(4, min(16, _MAX_NODES // n_spans))
         h = np.diff(knots)
         # sub-interval table (span, t0, t1, length), adaptively refined
@@ -111,7 +226,6 @@ class Spline(Path):
         sigma = np.concatenate(([0.0], np.cumsum(sub_len)))
         self._L = float(sigma[-1])
         self._sigma = readonly(sigma)  # (n*K+1,) arc length at nodes [m]
-        self._sigma_list: list[float] = sigma.tolist()
         s_nodes = sigma / self._L
         s_nodes[-1] = 1.0
         self._s_nodes = readonly(s_nodes)  # (n*K+1,)
@@ -119,17 +233,18 @@ class Spline(Path):
         self._t_loc = readonly(t_loc)
         g = np.linalg.norm(self._ru(span, t_loc), axis=-1)
         self._dudS = readonly(self._L / g)  # du/ds at nodes [m]
-        self._s_list: list[float] = s_nodes.tolist()
-        self._t_list: list[float] = t_loc.tolist()
-        self._du_list: list[float] = self._dudS.tolist()
-        self._span_list: list[int] = span.tolist()
         self._t_end = readonly(t_end)
-        self._t_end_list: list[float] = t_end.tolist()
         self._knot_s = readonly(np.append(s_nodes[:-1][t0_i == 0.0], 1.0))
         x, r1, r2 = self._derivatives(s_nodes)
         tan = r1 / np.linalg.norm(r1, axis=1)[:, None]
         self._rmf = RMFTable(s_nodes, x, tan, initial_normal(tan[0], r2[0], self._L))
         self._coarse = readonly(np.append(s_nodes[:-1][coarse_i], 1.0))
+        # the compiled kernels' tables, layout in _spline_tables
+        node = np.column_stack((t_loc, np.append(t_end, t_loc[-1]), self._dudS, sigma))
+        per_span = np.concatenate((coef.reshape(n_spans, 12), q), axis=1)
+        parts = ([self._L], s_nodes, node.ravel(), self._rmf.node_normals.ravel(), per_span.ravel())
+        self._kf = readonly(np.concatenate(parts))
+        self._ki = readonly(np.concatenate(([s_nodes.size, n_spans], span)).astype(np.int64))
         self._freeze()
 
     @property
@@ -191,71 +306,16 @@ class Spline(Path):
         tt = np.asarray(t)[..., None]
         return c[..., 1, :] + tt * (2.0 * c[..., 2, :] + 3.0 * tt * c[..., 3, :])
 
-    def _locate(self, s: float) -> tuple[int, float]:
-        """(span, local t) of u(s) for clamped scalar s: Hermite estimate,
-        then safeguarded Newton (bisection fallback) on σ(t) = sL."""
-        sl = self._s_list
-        j = bisect_right(sl, s) - 1
-        if j < 0:
-            j = 0
-        elif j >= len(sl) - 1:
-            j = len(sl) - 2
-        k = self._span_list[j]
-        s0 = sl[j]
-        ds = sl[j + 1] - s0
-        w = (s - s0) / ds
-        lo = t0 = self._t_list[j]
-        hi = t1 = self._t_end_list[j]
-        m0, m1 = self._du_list[j] * ds, self._du_list[j + 1] * ds
-        w2, w3 = w * w, w * w * w
-        t = (
-            (2 * w3 - 3 * w2 + 1) * t0
-            + (w3 - 2 * w2 + w) * m0
-            + (-2 * w3 + 3 * w2) * t1
-            + (w3 - w2) * m1
-        )
-        if not lo <= t <= hi:
-            t = lo + w * (hi - lo)
-        q0, q1, q2, q3, q4 = self._q_list[k]
-        target = s * self._L - self._sigma_list[j]
-        tol = _NEWTON_TOL * (t1 - t0)
-        for _ in range(_MAX_INV_ITERS):
-            span_t = t - t0
-            acc = 0.0
-            for x, wt in _GL8:
-                u = t0 + x * span_t
-                acc += wt * math.sqrt(max(q0 + u * (q1 + u * (q2 + u * (q3 + u * q4))), 0.0))
-            err = acc * span_t - target
-            if err > 0.0:
-                hi = t
-            else:
-                lo = t
-            g = math.sqrt(max(q0 + t * (q1 + t * (q2 + t * (q3 + t * q4))), 0.0))
-            tn = t - err / g if g > 0.0 else 0.5 * (lo + hi)
-            if not lo <= tn <= hi:
-                tn = 0.5 * (lo + hi)
-            if abs(tn - t) <= tol:
-                return k, tn
-            t = tn
-        return k, t
-
     def _eval(self, s: float) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
-        """(r, r_u, r_uu) at clamped scalar s."""
-        k, t = self._locate(s)
-        a, b, c, d = self._coef_list[k]
-        r = tuple(a[i] + t * (b[i] + t * (c[i] + t * d[i])) for i in range(3))
-        ru = tuple(b[i] + t * (2.0 * c[i] + 3.0 * t * d[i]) for i in range(3))
-        ruu = tuple(2.0 * c[i] + 6.0 * t * d[i] for i in range(3))
-        return r, ru, ruu
+        """(r, r_u, r_uu) at clamped scalar s (:func:`_spline_eval`)."""
+        return _spline_eval(self._kf, self._ki, s)
 
     # -------------------------------------------------------------- scalar
     def position(self, s: float) -> FloatArray:
         return np.array(self._eval(clamp_s(s))[0])
 
     def tangent(self, s: float) -> FloatArray:
-        ru = self._eval(clamp_s(s))[1]
-        g = math.sqrt(ru[0] ** 2 + ru[1] ** 2 + ru[2] ** 2)
-        return np.array((ru[0] / g, ru[1] / g, ru[2] / g))
+        return self.frame_at(s)[1][:, 0].copy()
 
     def curvature(self, s: float) -> float:
         _, (x, y, z), (p, q, r) = self._eval(clamp_s(s))
@@ -264,17 +324,17 @@ class Spline(Path):
         return math.sqrt(cx * cx + cy * cy + cz * cz) / (g * g * g)
 
     def frame_at(self, s: float) -> tuple[FloatArray, FloatArray]:
-        s = clamp_s(s)
-        r, ru, _ = self._eval(s)
-        g = math.sqrt(ru[0] ** 2 + ru[1] ** 2 + ru[2] ** 2)
-        t = (ru[0] / g, ru[1] / g, ru[2] / g)
-        n = self._rmf.normal(s, t[0], t[1], t[2])
-        return scalar_frame(r[0], r[1], r[2], t, n)
+        r, R = np.empty(3), np.empty((3, 3))
+        _spline_frame(self._kf, self._ki, clamp_s(s), r, R)
+        return r, R
+
+    def frame_into(self, s: float, r_out: FloatArray, R_out: FloatArray) -> None:
+        _spline_frame(self._kf, self._ki, clamp_s(s), r_out, R_out)
 
     # ---------------------------------------------------------- vectorised
     def _locate_array(self, s: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
         """(span (N,), local t (N,)) of u(s) for clamped s (N,); vectorised
-        version of :meth:`_locate`."""
+        version of :func:`_spline_locate`."""
         sn = self._s_nodes
         j = np.clip(np.searchsorted(sn, s, side="right") - 1, 0, len(sn) - 2)
         k = self._span[j]

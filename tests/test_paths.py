@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 
 import numpy as np
 import pytest
@@ -392,3 +393,263 @@ def test_distance_many_pieces_blocked_search() -> None:
         assert np.all(brute - got < 1e-5)
         on = path.positions(rng.uniform(0, 1, 200))
         assert path.distance_to(on).max() < 1e-7
+
+
+# ------------------------------------------------------------------ compiled scalar kernels
+# The scalar Spline / Polyline evaluation as it was in Python before the compiled kernels
+# (paths/spline.py, paths/polyline.py and RMFTable.normal in paths/frames.py), copied
+# verbatim; only the list copies of the tables that the old constructors kept are built
+# here from the paths' numpy tables (the same values, read with .tolist()).
+_REF_GL8_X, _REF_GL8_W = np.polynomial.legendre.leggauss(8)
+_REF_GL8 = list(zip(((_REF_GL8_X + 1.0) / 2.0).tolist(), (_REF_GL8_W / 2.0).tolist(), strict=True))
+_REF_NEWTON_TOL = 1e-6
+_REF_MAX_INV_ITERS = 60
+
+
+def _ref_clamp_s(s: float) -> float:
+    if s != s:
+        raise ValueError("s must not be NaN")
+    return 0.0 if s < 0.0 else (1.0 if s > 1.0 else float(s))
+
+
+def _ref_scalar_frame(px, py, pz, t, n):  # type: ignore[no-untyped-def]
+    tx, ty, tz = t
+    nx, ny, nz = n
+    return np.array((px, py, pz)), np.array(
+        (
+            (tx, nx, ty * nz - tz * ny),
+            (ty, ny, tz * nx - tx * nz),
+            (tz, nz, tx * ny - ty * nx),
+        )
+    )
+
+
+class _RefRMF:
+    def __init__(self, path: Spline | Polyline) -> None:
+        self._s_list = path._rmf.nodes.tolist()
+        self._n_list = path._rmf.node_normals.tolist()
+        self._m = len(self._s_list)
+
+    def normal(self, s: float, tx: float, ty: float, tz: float) -> tuple[float, float, float]:
+        sl = self._s_list
+        j = bisect_right(sl, s) - 1
+        if j < 0:
+            j = 0
+        elif j > self._m - 2:
+            j = self._m - 2
+        s0 = sl[j]
+        w = (s - s0) / (sl[j + 1] - s0)
+        a = self._n_list[j]
+        b = self._n_list[j + 1]
+        nx = a[0] + w * (b[0] - a[0])
+        ny = a[1] + w * (b[1] - a[1])
+        nz = a[2] + w * (b[2] - a[2])
+        d = nx * tx + ny * ty + nz * tz
+        nx, ny, nz = nx - d * tx, ny - d * ty, nz - d * tz
+        nr = math.sqrt(nx * nx + ny * ny + nz * nz)
+        return nx / nr, ny / nr, nz / nr
+
+
+class _RefSpline:
+    def __init__(self, sp: Spline) -> None:
+        self._L = sp.length
+        self._coef_list = [tuple(tuple(c) for c in span) for span in sp._coef.tolist()]
+        self._q_list = [tuple(r) for r in sp._q.tolist()]
+        self._sigma_list = sp._sigma.tolist()
+        self._s_list = sp._s_nodes.tolist()
+        self._t_list = sp._t_loc.tolist()
+        self._du_list = sp._dudS.tolist()
+        self._span_list = sp._span.tolist()
+        self._t_end_list = sp._t_end.tolist()
+        self._rmf = _RefRMF(sp)
+
+    def _locate(self, s: float) -> tuple[int, float]:
+        sl = self._s_list
+        j = bisect_right(sl, s) - 1
+        if j < 0:
+            j = 0
+        elif j >= len(sl) - 1:
+            j = len(sl) - 2
+        k = self._span_list[j]
+        s0 = sl[j]
+        ds = sl[j + 1] - s0
+        w = (s - s0) / ds
+        lo = t0 = self._t_list[j]
+        hi = t1 = self._t_end_list[j]
+        m0, m1 = self._du_list[j] * ds, self._du_list[j + 1] * ds
+        w2, w3 = w * w, w * w * w
+        t = (
+            (2 * w3 - 3 * w2 + 1) * t0
+            + (w3 - 2 * w2 + w) * m0
+            + (-2 * w3 + 3 * w2) * t1
+            + (w3 - w2) * m1
+        )
+        if not lo <= t <= hi:
+            t = lo + w * (hi - lo)
+        q0, q1, q2, q3, q4 = self._q_list[k]
+        target = s * self._L - self._sigma_list[j]
+        tol = _REF_NEWTON_TOL * (t1 - t0)
+        for _ in range(_REF_MAX_INV_ITERS):
+            span_t = t - t0
+            acc = 0.0
+            for x, wt in _REF_GL8:
+                u = t0 + x * span_t
+                acc += wt * math.sqrt(max(q0 + u * (q1 + u * (q2 + u * (q3 + u * q4))), 0.0))
+            err = acc * span_t - target
+            if err > 0.0:
+                hi = t
+            else:
+                lo = t
+            g = math.sqrt(max(q0 + t * (q1 + t * (q2 + t * (q3 + t * q4))), 0.0))
+            tn = t - err / g if g > 0.0 else 0.5 * (lo + hi)
+            if not lo <= tn <= hi:
+                tn = 0.5 * (lo + hi)
+            if abs(tn - t) <= tol:
+                return k, tn
+            t = tn
+        return k, t
+
+    def _eval(self, s: float) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+        k, t = self._locate(s)
+        a, b, c, d = self._coef_list[k]
+        r = tuple(a[i] + t * (b[i] + t * (c[i] + t * d[i])) for i in range(3))
+        ru = tuple(b[i] + t * (2.0 * c[i] + 3.0 * t * d[i]) for i in range(3))
+        ruu = tuple(2.0 * c[i] + 6.0 * t * d[i] for i in range(3))
+        return r, ru, ruu
+
+    def position(self, s: float) -> np.ndarray:
+        return np.array(self._eval(_ref_clamp_s(s))[0])
+
+    def tangent(self, s: float) -> np.ndarray:
+        ru = self._eval(_ref_clamp_s(s))[1]
+        g = math.sqrt(ru[0] ** 2 + ru[1] ** 2 + ru[2] ** 2)
+        return np.array((ru[0] / g, ru[1] / g, ru[2] / g))
+
+    def curvature(self, s: float) -> float:
+        _, (x, y, z), (p, q, r) = self._eval(_ref_clamp_s(s))
+        cx, cy, cz = y * r - z * q, z * p - x * r, x * q - y * p
+        g = math.sqrt(x * x + y * y + z * z)
+        return math.sqrt(cx * cx + cy * cy + cz * cz) / (g * g * g)
+
+    def frame_at(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        s = _ref_clamp_s(s)
+        r, ru, _ = self._eval(s)
+        g = math.sqrt(ru[0] ** 2 + ru[1] ** 2 + ru[2] ** 2)
+        t = (ru[0] / g, ru[1] / g, ru[2] / g)
+        n = self._rmf.normal(s, t[0], t[1], t[2])
+        return _ref_scalar_frame(r[0], r[1], r[2], t, n)
+
+
+class _RefPolyline:
+    def __init__(self, p: Polyline) -> None:
+        self._L = p.length
+        self._start_list = p._start.tolist()
+        self._pieces = [
+            (tuple(o), tuple(u), tuple(w), float(r))
+            for o, u, w, r in zip(
+                p._origin.tolist(), p._U.tolist(), p._W.tolist(), p._rad, strict=True
+            )
+        ]
+        self._rmf = _RefRMF(p)
+
+    def _eval(
+        self, s: float
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float], float]:
+        sig = s * self._L
+        j = bisect_right(self._start_list, sig) - 1
+        if j < 0:
+            j = 0
+        o, u, w, r = self._pieces[j]
+        loc = sig - self._start_list[j]
+        if r == 0.0:
+            return (o[0] + loc * u[0], o[1] + loc * u[1], o[2] + loc * u[2]), u, 0.0
+        phi = loc / r
+        c, si = math.cos(phi), math.sin(phi)
+        p = (
+            o[0] + r * (c * u[0] + si * w[0]),
+            o[1] + r * (c * u[1] + si * w[1]),
+            o[2] + r * (c * u[2] + si * w[2]),
+        )
+        t = (c * w[0] - si * u[0], c * w[1] - si * u[1], c * w[2] - si * u[2])
+        return p, t, 1.0 / r
+
+    def position(self, s: float) -> np.ndarray:
+        return np.array(self._eval(_ref_clamp_s(s))[0])
+
+    def tangent(self, s: float) -> np.ndarray:
+        return np.array(self._eval(_ref_clamp_s(s))[1])
+
+    def curvature(self, s: float) -> float:
+        return self._eval(_ref_clamp_s(s))[2]
+
+    def frame_at(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        s = _ref_clamp_s(s)
+        p, t, _ = self._eval(s)
+        n = self._rmf.normal(s, t[0], t[1], t[2])
+        return _ref_scalar_frame(p[0], p[1], p[2], t, n)
+
+
+_KERNEL_PTS = [(0.3, 0.4, 0.15), (0.2, 0.5, 0.2), (0.1, 0.55, 0.15), (0.0, 0.6, 0.2)]
+_WALK = np.cumsum(np.random.default_rng(10).normal(size=(90, 3)) * 0.05, axis=0)
+KERNEL_PATHS = {
+    "spline": lambda: Spline(_KERNEL_PTS),
+    "spline-s-bend": lambda: Spline(SPLINE_PTS),
+    "spline-walk": lambda: Spline(_WALK),  # many spans, refined node table
+    "spline-2pt": lambda: Spline([[0, 0, 0], [1, 2, 2]]),
+    "polyline": lambda: Polyline(_KERNEL_PTS, blend_radius=0.02),
+    "polyline-shrunk": lambda: Polyline(POLY_PTS, 0.08),
+    "polyline-walk": lambda: Polyline(_WALK, 0.02),
+    "polyline-starts-on-arc": lambda: Polyline([[0, 0, 0], [1, 0, 0], [1, 1, 0]], 2.0),
+    "polyline-1-piece": lambda: Polyline([[0, 0, 0], [0.2, 0.1, -0.3]], 0.05),
+}
+
+
+def _kernel_test_s(path: Spline | Polyline) -> np.ndarray:
+    """Random s (fixed seed), the ends, every RMF / arc-length node and, for a spline, every
+    waypoint, for a polyline every piece boundary (line/arc joints, both ends of each blend
+    arc), each also one ulp and 1e-9 to either side; all clamped to [0, 1]."""
+    special = [np.array([0.0, 1.0]), path._rmf.nodes]
+    if isinstance(path, Spline):
+        special += [path.knot_s, path._s_nodes]
+    else:
+        special.append(path._start / path.length)
+    sp = np.concatenate(special)
+    s = np.concatenate(
+        (
+            np.random.default_rng(11).uniform(0.0, 1.0, 3000),
+            sp,
+            np.nextafter(sp, -1.0),
+            np.nextafter(sp, 2.0),
+            sp - 1e-9,
+            sp + 1e-9,
+        )
+    )
+    return np.clip(s, 0.0, 1.0)
+
+
+@pytest.mark.parametrize("make", KERNEL_PATHS.values(), ids=KERNEL_PATHS.keys())
+def test_compiled_scalar_matches_python_reference(make) -> None:  # type: ignore[no-untyped-def]
+    """frame_at (the compiled kernel, also behind frame_into), position, tangent and
+    curvature of Spline / Polyline equal the pre-kernel scalar Python code to 1e-14 at
+    random s, s = 0 and 1, waypoints / corners, both sides of every blend arc and node."""
+    path = make()
+    ref = _RefSpline(path) if isinstance(path, Spline) else _RefPolyline(path)
+    s_all = _kernel_test_s(path)
+    got_r, got_R, exp_r, exp_R = [], [], [], []
+    for s in s_all.tolist():
+        r, R = path.frame_at(s)
+        er, eR = ref.frame_at(s)
+        got_r.append(r)
+        got_R.append(R)
+        exp_r.append(er)
+        exp_R.append(eR)
+    np.testing.assert_allclose(np.array(got_r), np.array(exp_r), rtol=0.0, atol=1e-14)
+    np.testing.assert_allclose(np.array(got_R), np.array(exp_R), rtol=0.0, atol=1e-14)
+    for s in s_all[::7].tolist():
+        np.testing.assert_allclose(path.position(s), ref.position(s), rtol=0.0, atol=1e-14)
+        np.testing.assert_allclose(path.tangent(s), ref.tangent(s), rtol=0.0, atol=1e-14)
+        assert path.curvature(s) == pytest.approx(ref.curvature(s), rel=1e-14, abs=1e-14)
+    # outside [0, 1] clamps like the reference; the kernels' tables are read-only
+    for s in (-0.25, 1.5):
+        np.testing.assert_allclose(path.frame_at(s)[1], ref.frame_at(s)[1], rtol=0.0, atol=1e-14)
+    assert not path._kf.flags.writeable and not path._ki.flags.writeable
