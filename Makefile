@@ -3,7 +3,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 PYTHON ?= python3
 
-.PHONY: setup serve run results test check bench format
+.PHONY: setup serve run results test check bench format clean
 
 setup: $(VENV)/.installed
 
@@ -42,3 +42,8 @@ bench: setup
 format: setup
 	$(VENV)/bin/ruff format .
 	$(VENV)/bin/ruff check --fix .
+
+## compiled-kernel caches (numba) and tool caches; the venv stays
+clean:
+	find . -path ./$(VENV) -prune -o -name __pycache__ -type d -print | xargs rm -rf
+	rm -rf .pytest_cache .mypy_cache .ruff_cache
