@@ -27,16 +27,18 @@ def cmd_serve(args: argparse.Namespace) -> int:
             "can push the simulated robot and change its settings",
             file=sys.stderr,
         )
+    import signal
+    import threading
+
+    # Ctrl-C and SIGTERM: stop cleanly, exit 0. Installed before anything starts, so a signal
+    # that comes while the server is starting up is handled the same way.
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
     app = WebApp(
         scenario, host=args.host, port=args.port, inner=args.inner, data_dir=args.data_dir
     ).start()
     print(f"guidesim: serving {scenario.name} at {app.url}  (Ctrl-C to stop)", flush=True)
-    import signal
-    import threading
-
-    stop = threading.Event()  # Ctrl-C and SIGTERM: stop cleanly, exit 0
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
     try:
         while app.sim_thread.alive and not stop.wait(0.5):
             pass
