@@ -68,6 +68,21 @@ def _spline_tables(kf, ki):  # pragma: no cover - compiled
     )
 
 
+def hermite(w, p0, m0, p1, m1):  # type: ignore[no-untyped-def]
+    """Cubic Hermite interpolation at w ∈ [0, 1] between values p0, p1 with end slopes m0,
+    m1 (per unit w); scalars or numpy arrays alike."""
+    w2, w3 = w * w, w * w * w
+    return (
+        (2 * w3 - 3 * w2 + 1) * p0
+        + (w3 - 2 * w2 + w) * m0
+        + (-2 * w3 + 3 * w2) * p1
+        + (w3 - w2) * m1
+    )
+
+
+_hermite = njit(cache=True, inline="always")(hermite)  # the same function, for the kernels
+
+
 @njit(cache=True, inline="always")
 def _spline_locate(kf, ki, s):  # pragma: no cover - compiled
     """(span k, local t [m]) of u(s) for clamped scalar s: Hermite estimate from the
@@ -82,13 +97,7 @@ def _spline_locate(kf, ki, s):  # pragma: no cover - compiled
     t0, t1 = node[4 * j], node[4 * j + 1]
     lo, hi = t0, t1
     m0, m1 = node[4 * j + 2] * ds, node[4 * (j + 1) + 2] * ds
-    w2, w3 = w * w, w * w * w
-    t = (
-        (2 * w3 - 3 * w2 + 1) * t0
-        + (w3 - 2 * w2 + w) * m0
-        + (-2 * w3 + 3 * w2) * t1
-        + (w3 - w2) * m1
-    )
+    t = _hermite(w, t0, m0, t1, m1)
     if not (lo <= t and t <= hi):
         t = lo + w * (hi - lo)
     o = 17 * k + 12
@@ -342,13 +351,7 @@ class Spline(Path):
         ds = sn[j + 1] - sn[j]
         w = (s - sn[j]) / ds
         m0, m1 = self._dudS[j] * ds, self._dudS[j + 1] * ds
-        w2, w3 = w * w, w * w * w
-        t = (
-            (2 * w3 - 3 * w2 + 1) * t0
-            + (w3 - 2 * w2 + w) * m0
-            + (-2 * w3 + 3 * w2) * t1
-            + (w3 - w2) * m1
-        )
+        t = hermite(w, t0, m0, t1, m1)
         lo, hi = t0.copy(), t1.copy()
         t = np.where((t >= lo) & (t <= hi), t, lo + w * (hi - lo))
         target = s * self._L - self._sigma[j]
