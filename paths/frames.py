@@ -10,10 +10,10 @@ orthonormal, right-handed frame whose normal is continuous in s.
 
 The scalar look-up (:func:`rmf_normal`, with :func:`interval_index` and
 :func:`store_frame`) is compiled with numba and inlined into the per-tick
-``frame_into`` kernels of :mod:`paths.spline` and :mod:`paths.polyline`.
-numba's on-disk cache does not notice edits to these three in the kernels that
-inline them: after changing one, delete the ``paths/__pycache__/*.nbi`` and
-``*.nbc`` files (or touch spline.py and polyline.py).
+``frame_into`` kernels of :mod:`paths.spline`, :mod:`paths.polyline` (and
+:func:`store_frame` into :mod:`paths.helix`). numba's on-disk cache does not
+notice edits to these in the kernels that inline them: after changing one, run
+``make clean`` (the tests key their own cache on the sources, tests/conftest.py).
 """
 
 from __future__ import annotations

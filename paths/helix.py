@@ -23,7 +23,7 @@ from numba import njit
 from ._validate import FloatArray, as_float, as_unit3, as_vec3, readonly
 from .base import Path, clamp_s, clamp_s_array
 from .errors import PathError
-from .frames import plane_basis
+from .frames import plane_basis, store_frame
 
 #: Upper bound on the number of turns (keeps tables / sampling bounded).
 MAX_TURNS = 1e4
@@ -44,11 +44,9 @@ def _coil_frame(g, s, r, R):  # pragma: no cover - compiled
         e1, e2, a = g[9 + i], g[12 + i], g[15 + i]
         u = c * e1 + si * e2
         r[i] = g[i] + rad * u + h * a
-        R[i, 0] = al * (c * e2 - si * e1) + be * a
-        R[i, 1] = -u
-    for i in range(3):
-        j, k = (i + 1) % 3, (i + 2) % 3
-        R[i, 2] = R[j, 0] * R[k, 1] - R[k, 0] * R[j, 1]
+        R[i, 0] = al * (c * e2 - si * e1) + be * a  # t
+        R[i, 1] = -u  # n
+    store_frame(R[0, 0], R[1, 0], R[2, 0], R[0, 1], R[1, 1], R[2, 1], R)  # and b = t × n
 
 
 class _Coil(Path):
@@ -83,10 +81,6 @@ class _Coil(Path):
         self._alpha = self.radius * omega / self._L  # t = α(-sinφ e1 + cosφ e2) + β a
         self._beta = rise / self._L
         self._kappa = self.radius * omega * omega / (self._L * self._L)
-        self._ox, self._oy, self._oz = (float(v) for v in self.center)
-        self._ax, self._ay, self._az = (float(v) for v in a)
-        self._e1x, self._e1y, self._e1z = (float(v) for v in e1)
-        self._e2x, self._e2y, self._e2z = (float(v) for v in e2)
         # (19,) everything _coil_frame needs, in its order
         self._geometry = readonly(
             np.array(
@@ -110,33 +104,11 @@ class _Coil(Path):
     def length(self) -> float:
         return self._L
 
-    def _phi(self, s: float) -> tuple[float, float]:
-        phi = self.start_angle + self._omega * s
-        return math.cos(phi), math.sin(phi)
-
     def position(self, s: float) -> FloatArray:
-        s = clamp_s(s)
-        c, si = self._phi(s)
-        R, h = self.radius, self._rise * s
-        return np.array(
-            (
-                self._ox + R * (c * self._e1x + si * self._e2x) + h * self._ax,
-                self._oy + R * (c * self._e1y + si * self._e2y) + h * self._ay,
-                self._oz + R * (c * self._e1z + si * self._e2z) + h * self._az,
-            )
-        )
+        return self.frame_at(s)[0]
 
     def tangent(self, s: float) -> FloatArray:
-        s = clamp_s(s)
-        c, si = self._phi(s)
-        al, be = self._alpha, self._beta
-        return np.array(
-            (
-                al * (c * self._e2x - si * self._e1x) + be * self._ax,
-                al * (c * self._e2y - si * self._e1y) + be * self._ay,
-                al * (c * self._e2z - si * self._e1z) + be * self._az,
-            )
-        )
+        return self.frame_at(s)[1][:, 0].copy()
 
     def frame_at(self, s: float) -> tuple[FloatArray, FloatArray]:
         r, R = np.empty(3), np.empty((3, 3))
