@@ -50,9 +50,7 @@ class AdaptiveAdmittance:
         p = self.params
         f_bar = p.f_bar
         f_sat = f_bar if f > f_bar else (-f_bar if f < -f_bar else f)
-        f_hat = abs(f_sat) / f_bar  # (17), ≤ 1 after the saturation
-        c = (p.c_min - p.c_max) * f_hat + p.c_max  # (18)
-        self.c = c
+        c = self.c = self.damping(f_sat)
         # exact discretisation of the first-order lag v̇ = (v_target − v) / tau
         if dt != self._alpha_dt or p.tau != self._alpha_tau:
             self._alpha_dt, self._alpha_tau = dt, p.tau
