@@ -92,8 +92,12 @@ class ForceConditioner:
         self._tare_sum = np.zeros(3)
         self._tare_n = 0
         self._tare_needed = max(1, round(self.params.tare_s / dt))
-        self.tared = False  # True once the bias is estimated
         self.f_ext = np.zeros(3)  # base frame [N]
+
+    @property
+    def tared(self) -> bool:
+        """True once the bias is estimated."""
+        return self._tare_n >= self._tare_needed
 
     def set_params(self, params: ConditioningParams) -> None:
         if params.cutoff_hz != self.params.cutoff_hz:
@@ -106,7 +110,6 @@ class ForceConditioner:
         """Start a new bias estimate (tool must be at rest and untouched)."""
         self._tare_sum[:] = 0.0
         self._tare_n = 0
-        self.tared = False
         self.filter.reset()
         self.f_ext = np.zeros(3)
 
@@ -125,9 +128,8 @@ class ForceConditioner:
             load_base = self.tool_mass * (a_tool - GRAVITY)  # m (a − g), base frame
             self._tare_sum += reading - R_base_ft.T @ load_base
             self._tare_n += 1
-            if self._tare_n >= self._tare_needed:
+            if self.tared:
                 self.bias = self._tare_sum / self._tare_n
-                self.tared = True
             return self.f_ext
         flt = self.filter
         out = np.empty(3)
