@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+import json
+from typing import Annotated, Any
 
 from pydantic import Field, ValidationError
 
@@ -21,3 +22,33 @@ def validation_message(exc: ValidationError) -> str:
     loc = ".".join(str(x) for x in err["loc"]) or "(root)"
     more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
     return f"{loc}: {err['msg']}{more}"
+
+
+def parse_json_document(
+    data: str | bytes | bytearray,
+    source: str,
+    max_bytes: int,
+    error: type[Exception],
+    *,
+    encoding: str = "utf-8",
+) -> Any:
+    """The JSON value in ``data`` (text, or bytes in ``encoding``), or ``error`` with one line
+    that starts with ``source``: too large (over ``max_bytes``), not UTF-8, invalid JSON
+    (NaN and Infinity tokens included) or nested too deeply."""
+    if len(data) > max_bytes:
+        raise error(f"{source}: file too large (> {max_bytes} bytes)")
+    if isinstance(data, (bytes, bytearray)):
+        try:
+            data = bytes(data).decode(encoding)
+        except UnicodeDecodeError as exc:
+            raise error(f"{source}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    try:
+        return json.loads(data, parse_constant=reject_non_finite)
+    except json.JSONDecodeError as exc:
+        raise error(
+            f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
+        ) from None
+    except RecursionError:
+        raise error(f"{source}: invalid JSON: nested too deeply") from None
+    except ValueError as exc:  # the non-finite tokens, huge integers
+        raise error(f"{source}: invalid JSON: {exc}") from None

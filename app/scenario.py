@@ -14,7 +14,6 @@ Versioned JSON validated with pydantic; every problem is one line naming the fie
 
 from __future__ import annotations
 
-import json
 import math
 from importlib import resources
 from pathlib import Path as FsPath
@@ -23,7 +22,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from app.forces import ForceSchedule, Push
-from app.jsonfile import Finite, reject_non_finite, validation_message
+from app.jsonfile import Finite, parse_json_document, validation_message
 from app.text import UserError
 from paths import BUILTIN_PATHS, Path, PathFileError, load_path, path_from_spec
 
@@ -114,24 +113,7 @@ def resolve_path(ref: str | dict[str, Any], base_dir: FsPath | None) -> Path:
 
 
 def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> Scenario:
-    if len(text) > MAX_BYTES:
-        raise ScenarioError(f"{source}: file too large (> {MAX_BYTES} bytes)")
-    if isinstance(text, bytes):
-        try:
-            text = text.decode("utf-8")
-        except UnicodeDecodeError as exc:
-            msg = f"{source}: not UTF-8 text ({exc.reason} at byte {exc.start})"
-            raise ScenarioError(msg) from None
-    try:
-        data = json.loads(text, parse_constant=reject_non_finite)
-    except json.JSONDecodeError as exc:
-        raise ScenarioError(
-            f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
-        ) from None
-    except ValueError as exc:
-        raise ScenarioError(f"{source}: {exc}") from None
-    except RecursionError:
-        raise ScenarioError(f"{source}: JSON nested too deeply") from None
+    data = parse_json_document(text, source, MAX_BYTES, ScenarioError)
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: top level must be a JSON object")
     if data.get("format") != FORMAT:

@@ -66,7 +66,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from app.forces import ForceSchedule, Push
-from app.jsonfile import Finite, reject_non_finite, validation_message
+from app.jsonfile import Finite, parse_json_document, validation_message
 from app.realism import Realism, RealismError
 from app.recorder import COLUMNS, INDEX, Recorder
 from app.scenario import PushModel
@@ -402,21 +402,7 @@ def session_from_dict(data: Any) -> Session:
 
 def parse_session(data: str | bytes, source: str = "<session>") -> Session:
     """Parse session-file text or bytes."""
-    if isinstance(data, (bytes, bytearray)):
-        if len(data) > MAX_BYTES:
-            raise SessionError(f"{source}: file too large (> {MAX_BYTES} bytes)")
-        try:
-            data = bytes(data).decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            raise SessionError(f"{source}: not UTF-8 text (byte {exc.start})") from None
-    try:
-        raw = json.loads(data, parse_constant=reject_non_finite)
-    except json.JSONDecodeError as exc:
-        raise SessionError(
-            f"{source}: invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
-        ) from None
-    except (ValueError, RecursionError) as exc:
-        raise SessionError(f"{source}: invalid JSON: {exc}") from None
+    raw = parse_json_document(data, source, MAX_BYTES, SessionError, encoding="utf-8-sig")
     return session_from_dict(raw)
 
 
