@@ -1,4 +1,5 @@
-"""Hypothesis strategies shared by the file fuzzers: arbitrary JSON values."""
+"""Shared by the file fuzzers: arbitrary JSON values (hypothesis strategies), and the check
+that a refusal is one line."""
 
 from __future__ import annotations
 
@@ -18,3 +19,9 @@ json_values = st.recursive(
     ),
     max_leaves=25,
 )
+
+
+def assert_one_line(exc: Exception) -> None:
+    """A refused file's error is one non-empty line, without a traceback."""
+    msg = str(exc)
+    assert msg and "\n" not in msg and "Traceback" not in msg

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from app.scenario import Scenario, ScenarioError, builtin_scenario_text, parse_scenario
-from tests.json_strategies import json_values
+from tests.json_strategies import assert_one_line, json_values
 
 VALID = json.loads(builtin_scenario_text("helix-cvf"))
 
@@ -19,8 +19,7 @@ def _check(text: str | bytes) -> None:
     try:
         sc = parse_scenario(text, "fuzz")
     except ScenarioError as exc:
-        msg = str(exc)
-        assert msg and "\n" not in msg and "Traceback" not in msg
+        assert_one_line(exc)
         return
     assert isinstance(sc, Scenario)
     assert sc.duration_s > 0 and math.isfinite(sc.duration_s)

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from app.session import Session, SessionError, SessionRecording, parse_session
 from app.simulation import Simulation
 from paths import paper_line
-from tests.json_strategies import json_values
+from tests.json_strategies import assert_one_line, json_values
 
 FAST = settings(max_examples=200, deadline=None, suppress_health_check=list(HealthCheck))
 
@@ -36,8 +36,7 @@ def _check(data: str | bytes) -> None:
     try:
         session = parse_session(data, "fuzz")
     except SessionError as exc:
-        msg = str(exc)
-        assert msg and "\n" not in msg and "Traceback" not in msg
+        assert_one_line(exc)
         return
     assert isinstance(session, Session)
 

@@ -28,6 +28,7 @@ from paths import (
     save_path,
 )
 from paths.pathfile import MAX_FILE_BYTES
+from tests.json_strategies import assert_one_line
 
 EXAMPLES: list[Path] = [
     Line((0.1, 0.2, 0.3), (0.4, -0.5, 0.6), name="l"),
@@ -142,8 +143,7 @@ def check_any(data: Any) -> None:
     try:
         p = parse_path_json(data) if isinstance(data, (str, bytes)) else path_from_spec(data)
     except PathFileError as e:
-        msg = str(e)
-        assert msg and "\n" not in msg
+        assert_one_line(e)
         return
     assert isinstance(p, Path)
     assert math.isfinite(p.length) and p.length > 0

@@ -176,15 +176,20 @@ def test_distance_on_curve_is_zero(path: Path) -> None:
     assert path.distance_to(path.position(0.3)).shape == (1,)
 
 
+def _brute_distance(path: Path, pts: np.ndarray, n: int) -> np.ndarray:
+    """(N,) distance from each point (N, 3) to the nearest of n evenly spaced curve samples."""
+    dense = path.positions(np.linspace(0, 1, n))  # (n, 3)
+    c = dense.mean(0)
+    q, x = pts - c, dense - c
+    d2 = (q * q).sum(1)[:, None] - 2 * q @ x.T + (x * x).sum(1)
+    return np.sqrt(np.maximum(d2.min(1), 0.0))
+
+
 def test_distance_against_brute_force(path: Path) -> None:
     rng = np.random.default_rng(7)
     coarse = path.sample(200)
     pts = rng.uniform(coarse.min(0) - 0.1, coarse.max(0) + 0.1, (100, 3))
-    dense = path.positions(np.linspace(0, 1, 100001))  # (M, 3)
-    c = dense.mean(0)
-    q, x = pts - c, dense - c
-    d2 = (q * q).sum(1)[:, None] - 2 * q @ x.T + (x * x).sum(1)
-    brute = np.sqrt(np.maximum(d2.min(1), 0.0))
+    brute = _brute_distance(path, pts, 100001)
     got = path.distance_to(pts)
     assert np.all(got <= brute + 1e-9)
     assert np.all(brute - got < 1e-5)  # dense grid spacing ~ L / 1e5
@@ -383,11 +388,7 @@ def test_distance_many_pieces_blocked_search() -> None:
         assert path._coarse_s().size > 300  # exercises the blocked branch
         pts = rng.uniform(wp.min(0) - 0.05, wp.max(0) + 0.05, (100, 3))
         pts[:50] = path.positions(rng.uniform(0, 1, 50)) + rng.normal(size=(50, 3)) * 1e-3
-        dense = path.positions(np.linspace(0, 1, 200001))
-        c = dense.mean(0)
-        q, x = pts - c, dense - c
-        d2 = (q * q).sum(1)[:, None] - 2 * q @ x.T + (x * x).sum(1)
-        brute = np.sqrt(np.maximum(d2.min(1), 0.0))
+        brute = _brute_distance(path, pts, 200001)
         got = path.distance_to(pts)
         assert np.all(got <= brute + 1e-9)
         assert np.all(brute - got < 1e-5)
