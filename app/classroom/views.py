@@ -12,11 +12,11 @@ from typing import Any
 import mujoco
 import numpy as np
 import viser
-from mjviser import ViserMujocoScene
 
 from app.web import commands as cmd
 from app.web.gizmos import ClientGizmo
 from app.web.gui import PRESETS
+from app.web.robot_view import RobotView
 from app.web.scene import FORCE_SCALE_M_PER_N, PATH_SAMPLES, TNB_LENGTH_M, _arrow, wxyz_from_matrix
 from app.web.snapshot import Snapshot
 from paths import Path
@@ -33,8 +33,7 @@ class RobotScene:
     ) -> None:
         self.client = client
         scene = client.scene
-        self.robot = ViserMujocoScene(client, model, num_envs=1)  # type: ignore[arg-type]
-        self.robot.camera_tracking_enabled = False
+        self.robot = RobotView(scene, model)
         scene.configure_environment_map(None)  # the HDRI is slow in software WebGL
         self.rd = scene.add_icosphere("/rd", radius=0.008, color=(255, 80, 40))
         self.tnb = scene.add_frame("/tnb", axes_length=TNB_LENGTH_M, axes_radius=0.003)
@@ -94,7 +93,7 @@ class RobotScene:
             if path is not None:
                 self.set_path(*path)
             if len(snap.body_xpos):
-                self.robot.update_from_arrays(snap.body_xpos[None], snap.body_xmat[None])
+                self.robot.update(snap.body_xpos, snap.body_xmat)
             self.rd.position = snap.r_d
             self.tnb.position = snap.r_d
             self.tnb.wxyz = wxyz_from_matrix(snap.R_tnb)

@@ -21,6 +21,14 @@ from app.web.engine import SimEngine
 # every 4 ms that was ~6 µs per 1 ms tick, every 10 ms it is ~2.5 µs).
 SNAPSHOT_PERIOD_S = 0.01
 
+# Step in batches of 10 ms of sim time (10 ticks), then sleep. Measured on the 2-core VM
+# (`guidesim bench-serve`, and /tmp-free: see README "Where a server tick goes"): the first
+# tick after any pause costs 150-260 µs against ~33 µs for the next ones (the model's and the
+# controller's data are out of cache), so one tick per 1 ms wake-up cost ~180 µs CPU a tick and
+# a 10-tick batch ~50 µs. A push reaches the sim at most 10 ms late; the page refreshes every
+# 25 ms, so nobody sees the batching.
+STEP_PERIOD_S = 0.02
+
 
 def run_paced(stop: threading.Event, period_s: float, step, what: str) -> None:  # type: ignore[no-untyped-def]
     """Call ``step()`` every ``period_s`` [s] until ``stop`` is set (a publisher's loop).
@@ -122,9 +130,9 @@ class SimThread:
                 last_snap = now
                 self.cpu_s = time.thread_time() - cpu0
             if eng.playing:
-                next_due = wall_ref + (done + 1) * eng.dt / speed
+                next_due = wall_ref + done * eng.dt / speed + STEP_PERIOD_S
                 delay = next_due - clock()
                 if delay > 0:
-                    time.sleep(min(delay, 0.002))
+                    time.sleep(delay)
             else:
                 time.sleep(0.005)

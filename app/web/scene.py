@@ -1,13 +1,14 @@
-"""The 3D scene: robot (via mjviser), floor, path with start/goal, r_d, TCP trail, TNB frame
-and force arrows. Built once; :meth:`SceneView.update` only moves poses and small arrays."""
+"""The 3D scene: robot (:class:`~app.web.robot_view.RobotView`), floor, path with start/goal,
+r_d, TCP trail, TNB frame and force arrows. Built once; :meth:`SceneView.update` only moves
+poses and small arrays."""
 
 from __future__ import annotations
 
 import mujoco
 import numpy as np
 import viser
-from mjviser import ViserMujocoScene
 
+from app.web.robot_view import RobotView
 from app.web.snapshot import History, Snapshot
 from paths import Path
 
@@ -45,10 +46,9 @@ class SceneView:
         self.server = server
         scene = server.scene
         scene.set_up_direction("+z")
-        self.robot = ViserMujocoScene(server, model, num_envs=1)
-        # a plant with elastic joints has rotor bodies after the arm's: draw the arm's only
-        self._nbody = model.nbody
-        self.robot.camera_tracking_enabled = False  # keep world coordinates
+        # a plant with elastic joints has rotor bodies after the arm's: the view draws the
+        # bodies of ``model`` only
+        self.robot = RobotView(scene, model)
         if not env_map:  # the HDRI costs ~10 s of start-up in software WebGL
             scene.configure_environment_map(None)
             scene.add_light_hemisphere("/light/sky", intensity=1.5)
@@ -111,8 +111,7 @@ class SceneView:
         server = self.server
         with server.atomic():
             if len(snap.body_xpos):
-                n = self._nbody
-                self.robot.update_from_arrays(snap.body_xpos[None, :n], snap.body_xmat[None, :n])
+                self.robot.update(snap.body_xpos, snap.body_xmat)
             self.rd.position = snap.r_d
             self.tnb.position = snap.r_d
             self.tnb.wxyz = wxyz_from_matrix(snap.R_tnb)
