@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 MAX_CATCHUP = 250  # ticks a session may catch up at once: a 0.25 s stall of a busy machine
-LOOP_PERIOD_S = 0.004  # a worker steps its sessions every 4 ms of wall time (4 ticks each)
+LOOP_PERIOD_S = 0.01  # a worker steps its sessions every 10 ms of wall time (10 ticks each)
 SETTING_KEYS = ("admittance.f_v", "admittance.f_th", "admittance.c_min", "admittance.c_max")
 
 
