@@ -52,3 +52,34 @@ def parse_json_document(
         raise error(f"{source}: invalid JSON: nested too deeply") from None
     except ValueError as exc:  # the non-finite tokens, huge integers
         raise error(f"{source}: invalid JSON: {exc}") from None
+
+
+def check_version(version: int, supported: tuple[int, ...] | list[int]) -> int:
+    """A document's ``version`` field, or ``ValueError`` naming the supported ones."""
+    if version not in supported:
+        raise ValueError(f"unsupported version {version} (supported: {list(supported)})")
+    return version
+
+
+def validate_document(
+    data: str | bytes | bytearray,
+    source: str,
+    *,
+    max_bytes: int,
+    error: type[Exception],
+    fmt: str,
+    model: Any,
+    prefix: str = "",
+) -> Any:
+    """``model`` (a pydantic model class) validated from the JSON object in ``data`` whose
+    ``format`` field is ``fmt``; anything else is ``error`` with one line (``prefix`` leads
+    the field-level messages, e.g. the source's name)."""
+    doc = parse_json_document(data, source, max_bytes, error)
+    if not isinstance(doc, dict):
+        raise error(f"{source}: top level must be a JSON object")
+    if doc.get("format") != fmt:
+        raise error(f"{prefix}format: must be {fmt!r} (got {doc.get('format')!r})")
+    try:
+        return model.model_validate(doc)
+    except ValidationError as exc:
+        raise error(f"{prefix}{validation_message(exc)}") from None

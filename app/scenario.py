@@ -20,10 +20,10 @@ from importlib import resources
 from pathlib import Path as FsPath
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from app.forces import ForceSchedule, Push
-from app.jsonfile import Finite, parse_json_document, validation_message
+from app.jsonfile import Finite, check_version, validate_document
 from app.text import UserError
 from paths import Path
 
@@ -78,9 +78,7 @@ class ScenarioModel(BaseModel):
     @field_validator("version")
     @classmethod
     def _version(cls, v: int) -> int:
-        if v not in VERSIONS:
-            raise ValueError(f"unsupported version {v} (supported: {list(VERSIONS)})")
-        return v
+        return check_version(v, VERSIONS)
 
 
 class Scenario:
@@ -110,15 +108,9 @@ def resolve_path(ref: str | dict[str, Any], base_dir: FsPath | None) -> Path:
 
 
 def parse_scenario(text: str | bytes, source: str = "<text>", base_dir=None) -> Scenario:
-    data = parse_json_document(text, source, MAX_BYTES, ScenarioError)
-    if not isinstance(data, dict):
-        raise ScenarioError(f"{source}: top level must be a JSON object")
-    if data.get("format") != FORMAT:
-        raise ScenarioError(f"format: must be {FORMAT!r} (got {data.get('format')!r})")
-    try:
-        spec = ScenarioModel.model_validate(data)
-    except ValidationError as exc:
-        raise ScenarioError(validation_message(exc)) from None
+    spec = validate_document(
+        text, source, max_bytes=MAX_BYTES, error=ScenarioError, fmt=FORMAT, model=ScenarioModel
+    )
     return Scenario(spec, resolve_path(spec.path, base_dir), source)
 
 

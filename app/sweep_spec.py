@@ -25,9 +25,9 @@ from pathlib import Path as FsPath
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from app.jsonfile import Finite, parse_json_document, validation_message
+from app.jsonfile import Finite, check_version, validate_document
 from app.text import UserError
 
 FORMAT = "guidesim-sweep"
@@ -67,9 +67,7 @@ class SweepModel(BaseModel):
     @field_validator("version")
     @classmethod
     def _version(cls, v: int) -> int:
-        if v not in VERSIONS:
-            raise ValueError(f"unsupported version {v} (supported: {list(VERSIONS)})")
-        return v
+        return check_version(v, VERSIONS)
 
 
 @dataclass
@@ -102,15 +100,9 @@ def _check_setting(where: str, key: str, value: Any) -> None:
 
 
 def parse_spec(text: str | bytes, origin: str = "<spec>", base_dir: FsPath | None = None):  # type: ignore[no-untyped-def]
-    data = parse_json_document(text, origin, MAX_BYTES, SweepSpecError)
-    if not isinstance(data, dict):
-        raise SweepSpecError(f"{origin}: top level must be a JSON object")
-    if data.get("format") != FORMAT:
-        raise SweepSpecError(f"format: must be {FORMAT!r} (got {data.get('format')!r})")
-    try:
-        m = SweepModel.model_validate(data)
-    except ValidationError as exc:
-        raise SweepSpecError(validation_message(exc)) from None
+    m = validate_document(
+        text, origin, max_bytes=MAX_BYTES, error=SweepSpecError, fmt=FORMAT, model=SweepModel
+    )
     for key, values in m.grid.items():
         if not values:
             raise SweepSpecError(f"grid.{key}: needs at least one value")

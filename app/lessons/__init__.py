@@ -21,9 +21,9 @@ from importlib import resources
 from pathlib import Path as FsPath
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from app.jsonfile import Finite, parse_json_document, validation_message
+from app.jsonfile import Finite, check_version, validate_document
 from app.lessons.conditions import Condition
 from app.scenario import BUILTIN_SCENARIOS
 from app.text import UserError
@@ -89,9 +89,7 @@ class LessonModel(BaseModel):
     @field_validator("version")
     @classmethod
     def _version(cls, v: int) -> int:
-        if v not in VERSIONS:
-            raise ValueError(f"unsupported version {v} (supported: {list(VERSIONS)})")
-        return v
+        return check_version(v, VERSIONS)
 
 
 Lesson = LessonModel
@@ -109,15 +107,16 @@ __all__ = [
 
 def parse_lesson(text: str | bytes, source: str = "<text>") -> Lesson:
     """A validated lesson, or :class:`LessonError` with one line starting with ``source``."""
-    data = parse_json_document(text, source, MAX_BYTES, LessonError)
-    if not isinstance(data, dict):
-        raise LessonError(f"{source}: top level must be a JSON object")
-    if data.get("format") != FORMAT:
-        raise LessonError(f"{source}: format: must be {FORMAT!r} (got {data.get('format')!r})")
-    try:
-        return LessonModel.model_validate(data)
-    except ValidationError as exc:
-        raise LessonError(f"{source}: {validation_message(exc)}") from None
+    lesson: Lesson = validate_document(
+        text,
+        source,
+        max_bytes=MAX_BYTES,
+        error=LessonError,
+        fmt=FORMAT,
+        model=LessonModel,
+        prefix=f"{source}: ",
+    )
+    return lesson
 
 
 def builtin_lesson(name: str) -> Lesson:
