@@ -18,6 +18,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from app.classroom.wire import unpack
 from app.classroom.worker import run_worker
 from app.web.snapshot import Snapshot
 
@@ -151,10 +152,10 @@ class Hub:
                 break
             kind = msg[0]
             if kind == "states":
-                for sid, snap, (ticks, wall, dropped, pushing) in msg[1]:
+                for sid, packed, (ticks, wall, dropped, pushing) in msg[1]:
                     st = self.sessions.get(sid)
                     if st is not None:
-                        st.snap, st.ticks, st.run_wall_s = snap, ticks, wall
+                        st.snap, st.ticks, st.run_wall_s = unpack(packed), ticks, wall
                         st.dropped_s, st.pushing = dropped, pushing
                         st.frames += 1
                 self.worker_cpu_s[worker] = msg[2]

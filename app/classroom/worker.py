@@ -15,7 +15,7 @@ restarts from the moment it resumes, so it never fast-forwards).
 
 Messages in (tuples): ``("open", sid, scenario)``, ``("cmd", sid, command)``,
 ``("watch", sid, bool)``, ``("close", sid)``, ``("stop",)``.
-Messages out: ``("ready",)`` once, ``("states", [(sid, Snapshot, stats)], cpu_s)``,
+Messages out: ``("ready",)`` once, ``("states", [(sid, packed Snapshot, stats)], cpu_s)``,
 ``("events", sid, [Event], settings)``, ``("closed", sid)``.
 """
 
@@ -159,6 +159,7 @@ def run_worker(conn: Any, refresh_hz: float = 25.0) -> None:
     import queue
 
     import app.web.engine  # noqa: F401  (the heavy imports, before "ready")
+    from app.classroom.wire import pack
     from app.web import commands as cmd
 
     HANDS = (cmd.HandGrab, cmd.HandMove, cmd.HandRelease)
@@ -227,7 +228,7 @@ def run_worker(conn: Any, refresh_hz: float = 25.0) -> None:
                     rtf = s.stats.ticks * s.engine.dt / wall if wall > 0 else 0.0
                     s.engine.snapshot(rtf, 0.0, s.stats.dropped_s)
                     stats = (s.stats.ticks, wall, s.stats.dropped_s, bool(s.engine.hands.anchors))
-                    batch.append((sid, s.engine.last, stats))
+                    batch.append((sid, pack(s.engine.last), stats))
             out.send(("states", batch, time.process_time() - cpu0))
             next_pub += period
             if next_pub < now:
