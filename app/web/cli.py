@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import sys
+import threading
 
 DEFAULT_SCENARIO = "helix-cvf"
 
@@ -95,12 +96,17 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
 
 def _threads_left(app) -> dict[str, bool]:  # type: ignore[no-untyped-def]
+    """Threads that must be gone before the interpreter's teardown: Viser's server thread
+    and every thread of ours (all named ``guidesim-*``: sim, publisher, path checker,
+    recording workers), since any of them may be inside MuJoCo or Pinocchio."""
     viser_thread = getattr(app.server._websock_server, "_server_thread", None)
-    return {
-        "sim thread": app.sim_thread.alive,
-        "publisher": app._publisher.is_alive(),
-        "viser server": viser_thread is not None and viser_thread.is_alive(),
+    left = {
+        t.name: t.is_alive()
+        for t in threading.enumerate()
+        if t.name.startswith("guidesim-") and t is not threading.current_thread()
     }
+    left["viser server"] = viser_thread is not None and viser_thread.is_alive()
+    return left
 
 
 def cmd_bench_serve(args: argparse.Namespace) -> int:

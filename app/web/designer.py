@@ -277,10 +277,16 @@ class PathChecker:
             self._request = (key, build)
             self._cond.notify()
 
-    def stop(self) -> None:
+    def stop(self, timeout: float = 10.0) -> None:
+        """Stop and join the checker thread. Joined, not left to die as a daemon: a check in
+        progress is inside MuJoCo with the GIL released (compiling the model takes ~1 s at
+        start-up), and a thread that wakes there during the interpreter's teardown is
+        unwound through MuJoCo's C++ frames, which crashed the process (SIGSEGV at exit)."""
         with self._cond:
             self._stop = True
             self._cond.notify()
+        if self._thread is not threading.current_thread():
+            self._thread.join(timeout)
 
     def wait_idle(self, timeout: float = 5.0) -> bool:
         """For tests: True once no request is pending (the last one has been handled)."""
