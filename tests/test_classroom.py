@@ -249,3 +249,107 @@ def test_a_student_cannot_join_a_full_class_or_twice_by_name(app: ClassroomApp) 
 
     run(main())
     time.sleep(0.1)
+
+
+def _csv_rows(data: bytes) -> dict[str, np.ndarray]:
+    import io
+
+    table = np.genfromtxt(io.BytesIO(data), delimiter=",", names=True)
+    return {n: np.asarray(table[n]) for n in table.dtype.names or ()}
+
+
+async def _download(c: ClassClient, label: str, suffix: str, timeout: float = 60.0) -> bytes:
+    n = len(c.downloads)
+    await c.click(label)
+    got = lambda: any(name.endswith(suffix) for name, _ in c.downloads[n:])  # noqa: E731
+    assert await wait_for(got, timeout, poll=0.05) is not None, f"no {suffix} for {label!r}"
+    return next(data for name, data in c.downloads[n:] if name.endswith(suffix))
+
+
+def test_each_student_records_and_downloads_only_their_own(app: ClassroomApp) -> None:
+    """Two students record at once; one pushes along her path, the other does not. Each
+    page's downloads (session file and trajectory CSV) hold that student's robot alone:
+    the pusher's rows carry her push and an s that moved, ending where her live robot
+    stands; the other's rows carry no force and an s that stayed at his robot's. The
+    teacher can download either student's recording; an empty one is refused."""
+    from app.session import parse_session
+    from app.web import commands as cmd
+    from app.web.snapshot import hand_point
+
+    async def main() -> None:
+        g, h = await student(app, "Gus"), await student(app, "Hal")
+        teacher = ClassClient(app.port, TEACHER, "seat-teacher-bbbbbbbbbb")
+        await teacher.open(robot=False)
+        sg, sh = str(g.seat), str(h.seat)
+        # Nothing recorded yet: a download is refused on the page that asked.
+        n = len(h.notifications)
+        await h.click("Download session")
+        assert await wait_for(lambda: len(h.notifications) > n, 10.0) is not None
+        assert "nothing recorded" in str(h.notifications[-1])
+        # FAM (f_v = 0): only a push moves a robot.
+        for s_ in (sg, sh):
+            app.hub.command(s_, cmd.SetSettings({"admittance.f_v": 0.0}))
+        snaps = lambda: [app.hub.sessions[s_].snap for s_ in (sg, sh)]  # noqa: E731
+        at_rest = lambda: all(s is not None and abs(s.v) < 1e-5 for s in snaps())  # noqa: E731
+        assert await wait_for(at_rest, 20.0, poll=0.05) is not None
+        for c in (g, h):
+            await c.click("Record")
+        recording = lambda: all(  # noqa: E731
+            app.hub.sessions[s_].settings.get("recording") is not None for s_ in (sg, sh)
+        )
+        assert await wait_for(recording, 10.0) is not None
+        await asyncio.sleep(0.5)
+        # Gus pushes along his path's tangent for a second; Hal does not.
+        snap = session(app, g).snap
+        hp, t = hand_point(snap), snap.R_tnb[:, 0]
+        await g.drag_start()
+        for k in range(1, 11):
+            await g.drag_to(tuple(hp + 0.005 * k * t))
+            await asyncio.sleep(0.1)
+        await asyncio.sleep(1.0)
+        await g.drag_end()
+        assert await wait_for(at_rest, 20.0, poll=0.05) is not None
+        for c in (g, h):
+            await c.click("Stop recording")
+        stopped = lambda: all(  # noqa: E731
+            app.hub.sessions[s_].settings.get("recording") is None
+            and app.hub.sessions[s_].settings.get("recorded") is not None
+            for s_ in (sg, sh)
+        )
+        assert await wait_for(stopped, 10.0) is not None
+        live_s = dict(zip((sg, sh), [s.s for s in snaps() if s is not None], strict=True))
+        files = {}
+        for c in (g, h):
+            files[str(c.seat)] = (
+                parse_session(await _download(c, "Download session", ".json")),
+                _csv_rows(await _download(c, "Download trajectory CSV", "-trajectory.csv")),
+            )
+        # Each page got its own two files, named after its student, and nothing else.
+        assert [n for n, _ in g.downloads] == ["gus.json", "gus-trajectory.csv"]
+        assert [n for n, _ in h.downloads] == ["hal.json", "hal-trajectory.csv"]
+        for seat, pushed in ((sg, True), (sh, False)):
+            sess, rows = files[seat]
+            dt = sess.dt
+            assert len(rows["t"]) == sess.ticks > 1000  # the whole recording, every tick
+            assert np.allclose(np.diff(rows["t"]), dt, rtol=0, atol=1e-9), "rows one tick apart"
+            push = np.linalg.norm(np.column_stack([rows["hx"], rows["hy"], rows["hz"]]), axis=1)
+            ds = float(rows["s"].max() - rows["s"].min())
+            # The replayed rows end where the live robot (the worker's snapshot) stands.
+            assert abs(rows["s"][-1] - live_s[seat]) < 1e-4, (rows["s"][-1], live_s[seat])
+            if pushed:
+                assert push.max() > 5.0 and ds > 0.002, (push.max(), ds)
+                assert any(k.startswith("browser-") for k in sess.clients)
+            else:
+                assert push.max() == 0.0 and ds < 1e-5, (push.max(), ds)
+                assert not sess.clients
+        assert abs(live_s[sg] - live_s[sh]) > 1e-3  # two robots, two traces
+        # The teacher downloads Gus's session: the same file Gus got.
+        await wait_for(lambda: "Download their session" in teacher.uuid_of, 10.0)
+        await teacher.set_value("student", "Gus")
+        await asyncio.sleep(0.3)
+        data = await _download(teacher, "Download their session", ".json")
+        assert data == g.downloads[0][1]
+        for c in (g, h, teacher):
+            await c.close()
+
+    run(main())

@@ -10,7 +10,9 @@ one publisher thread (:meth:`ClassroomApp._publish`) sends every page its scene 
   (play, pause, reset, push, f_v/f_th and the presets); while the teacher has locked the
   settings only push and reset pass; while the teacher shows one robot to all, the pages
   are read-only views of it;
-- a teacher-only action from a student connection is refused and logged.
+- a teacher-only action from a student connection is refused and logged;
+- a recording (:mod:`app.classroom.recording`) is made in the student's session and sent
+  only to that student's page or to the teacher.
 """
 
 from __future__ import annotations
@@ -25,14 +27,18 @@ import viser
 
 from app.classroom.gate import Codes, Gate, connection_info, gated_server
 from app.classroom.hub import Hub
+from app.classroom.recording import FetchRecording, RecordingFile, deliver
 from app.classroom.roster import DEFAULT_GRACE_S, DEFAULT_MAX_STUDENTS, JoinError, Roster
 from app.classroom.teacher import TeacherPanel
 from app.classroom.views import RobotScene, StudentPanel, status_line
 from app.web import commands as cmd
 from app.web.gui import PRESETS
+from app.web.recording_panel import StartRecording, StopRecording
 
-STUDENT_KINDS = (cmd.Play, cmd.Pause, cmd.Reset, cmd.HandGrab, cmd.HandMove, cmd.HandRelease)
-LOCKED_KINDS = (cmd.Reset, cmd.HandGrab, cmd.HandMove, cmd.HandRelease)
+RECORDING = (StartRecording, StopRecording, FetchRecording)  # allowed while locked too
+STUDENT_KINDS = (cmd.Play, cmd.Pause, cmd.Reset, cmd.HandGrab, cmd.HandMove, cmd.HandRelease,
+                 *RECORDING)  # fmt: skip
+LOCKED_KINDS = (cmd.Reset, cmd.HandGrab, cmd.HandMove, cmd.HandRelease, *RECORDING)
 HANDS = (cmd.HandGrab, cmd.HandMove, cmd.HandRelease)
 STUDENT_SETTINGS = frozenset({"admittance.f_v", "admittance.f_th"})
 TABLE_EVERY = 10  # class table and status lines every 10th refresh
@@ -207,7 +213,12 @@ class ClassroomApp:
         sid = page.sid
         self.roster.attach(sid, page.client.client_id)
         page.scene = RobotScene(page.client, self.model, lambda c: self.student_put(sid, c))
-        page.panel = StudentPanel(page.client, lambda c: self.student_put(sid, c))
+        student = self.roster.get(sid)
+        page.panel = StudentPanel(
+            page.client,
+            lambda c: self.student_put(sid, c),
+            student.name if student is not None else "session",
+        )
         page.panel.set_locked(self.locked)
         st = self.hub.sessions.get(sid)
         if st is not None and st.settings:
@@ -233,7 +244,7 @@ class ClassroomApp:
         if page is not None and page.sid != sid:  # cannot happen through the widgets
             self._refuse(client_id, "a command for another student's robot")
             return
-        if self.shown is not None and self.shown != sid:
+        if self.shown is not None and self.shown != sid and not isinstance(c, FetchRecording):
             if not isinstance(c, HANDS):
                 self._refuse(client_id, "the teacher is showing one robot to everyone")
             return
@@ -302,6 +313,25 @@ class ClassroomApp:
     def show(self, sid: str | None) -> None:
         self.shown = sid if sid in self.hub.sessions else None
 
+    def fetch_recording(self, sid: str | None, client_id: int, what: str) -> bool:
+        """The teacher asks student ``sid``'s last recording (False: no such student)."""
+        if sid is None or sid not in self.hub.sessions:
+            return False
+        self.hub.command(sid, FetchRecording(client_id, what))
+        return True
+
+    def _deliver(self, sid: str, file: RecordingFile) -> None:
+        """A recording's file from session ``sid``'s worker: to the page that asked, if that
+        page is the student's own or the teacher's (else refused and logged)."""
+        page = self._page_of(file.client_id)
+        if page is None:
+            return  # the page closed meanwhile
+        if page.role != "teacher" and page.sid != sid:
+            self._refuse(file.client_id, "another student's recording")
+            return
+        say = page.panel.say_recording
+        deliver(file, page.client, say)
+
     def sid_of_name(self, name: str) -> str | None:
         for s in self.roster.students():
             if s.name == name:
@@ -360,6 +390,7 @@ class ClassroomApp:
         if isinstance(page.panel, StudentPanel):
             extra = " · 👀 shown by the teacher" if self.shown is not None else ""
             page.panel.status.content = status_line(name, st.snap, extra)
+            page.panel.recording.show(st.settings)
         elif isinstance(page.panel, TeacherPanel):
             rows = []
             for s in self.roster.students():
@@ -383,6 +414,8 @@ class ClassroomApp:
                 if isinstance(ev, cmd.Refused):
                     self._refuse(ev.client_id, ev.message)
                     self._resync(sid)
+                elif isinstance(ev, RecordingFile):
+                    self._deliver(sid, ev)
                 elif isinstance(ev, cmd.Alert):
                     for page in list(self.pages.values()):
                         if page.sid == sid:

@@ -67,6 +67,12 @@ class TeacherPanel:
             self.handles.append(self.student)
             self._button("Show on every page", lambda e: app.show(self.selected()))
             self._button("Back to own robots", lambda e: app.show(None))
+        with gui.add_folder("A student's recording", expand_by_default=False):
+            gui.add_markdown("The last recording of the student chosen above.")
+            for label, what in (("Download their session", "session"),
+                                ("Download their CSV", "csv")):  # fmt: skip
+                self._button(label, lambda e, what=what: self._fetch(e, what))
+            self.rec_message = gui.add_markdown("")
         self.message = gui.add_markdown("")
         self._names: tuple[str, ...] = (OWN,)
 
@@ -79,6 +85,15 @@ class TeacherPanel:
                 act(e)
 
         b.on_click(click)
+
+    def _fetch(self, e: viser.GuiEvent, what: str) -> None:
+        if self.app.fetch_recording(self.selected(), self.client.client_id, what):
+            self.say_recording(f"… asking {self.student.value}'s recording…")
+        else:
+            self.say_recording("✗ choose a student first (the *student* list above)")
+
+    def say_recording(self, text: str) -> None:
+        self.rec_message.content = text
 
     def selected(self) -> str | None:
         """The session id chosen in the student dropdown, or None."""

@@ -122,7 +122,11 @@ def status_line(name: str, snap: Snapshot | None, extra: str = "") -> str:
 class StudentPanel:
     """A student's controls; every click goes through ``put`` (checked by the server)."""
 
-    def __init__(self, client: viser.ClientHandle, put: Callable[[Any], None]) -> None:
+    def __init__(
+        self, client: viser.ClientHandle, put: Callable[[Any], None], name: str = "session"
+    ) -> None:
+        from app.classroom.recording import StudentRecording
+
         gui = client.gui
         self.client = client
         self.status = gui.add_markdown("")
@@ -136,9 +140,9 @@ class StudentPanel:
                 gui.add_button(label).on_click(self._click(put, make))
         self.locked_widgets: list[Any] = []
         with gui.add_folder("Assistance"):
-            for name in PRESETS:
-                b = gui.add_button(f"Preset {name}")
-                b.on_click(self._preset(put, name))
+            for preset in PRESETS:
+                b = gui.add_button(f"Preset {preset}")
+                b.on_click(self._preset(put, preset))
                 self.locked_widgets.append(b)
             self.f_v: Any = gui.add_number("f_v [N]", initial_value=40.0, step=1.0)
             self.f_th: Any = gui.add_number("f_th [N]", initial_value=1.2, step=0.1)
@@ -150,7 +154,11 @@ class StudentPanel:
                         put(cmd.SetSettings({key: h.value}, e.client_id))
 
                 h.on_update(changed)
+        self.recording = StudentRecording(gui, put, name)
         self._locked: bool | None = None
+
+    def say_recording(self, text: str) -> None:
+        self.recording.controls.say(text)
 
     @staticmethod
     def _click(put: Callable[[Any], None], make: Any) -> Callable[[Any], None]:
@@ -171,6 +179,7 @@ class StudentPanel:
         )
 
     def show_settings(self, settings: dict[str, Any]) -> None:
+        self.recording.show(settings)
         if "admittance.f_v" in settings:
             self.f_v.value = settings["admittance.f_v"]
             self.f_th.value = settings["admittance.f_th"]

@@ -100,6 +100,9 @@ class Session:
             self._path = eng.scenario.path
             self.path_n += 1
         values["path"] = (self.path_n, self._path)
+        from app.classroom.recording import recording_state
+
+        values.update(recording_state(eng))
         return values
 
 

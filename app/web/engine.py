@@ -70,6 +70,7 @@ class SimEngine:
         self.diverged = 0  # divergences recovered from (see recover)
         self.last_good_s = 0.0  # s at the last healthy check [-]
         self.recording: Any = None  # app.web.recording_panel.LiveRecording while recording
+        self.last_session: Any = None  # the last recording stopped (app.session.Session)
         self.playback: Snapshot | None = None  # a replayed frame shown instead of the live sim
         self.playback_history: History | None = None  # the plots' window at that frame
         self._load(scenario, inner)

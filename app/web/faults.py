@@ -3,7 +3,7 @@
 :class:`LightClient` speaks Viser's protocol like a browser would, without a browser: it
 decodes every frame the server sends (zstd + msgpack), learns the GUI widgets by label and
 its own force gizmo, counts scene refreshes (updates of :data:`REFRESH_NODE`), collects
-notifications, and sends the client → server messages a browser sends (GUI updates, gizmo
+notifications and the files the server sends for download, and sends the client → server messages a browser sends (GUI updates, gizmo
 drag start / move / end). It can send values no widget would ever send (NaN, 1e308, a
 string into a number, an unknown dropdown option) and can drop its TCP connection without a
 websocket close handshake (:meth:`LightClient.abort`), like a browser whose network is gone.
@@ -53,6 +53,8 @@ class LightClient:
         self.refresh_times: list[float] = []
         self.notifications: list[dict[str, Any]] = []
         self.markdown: dict[str, str] = {}  # uuid -> content
+        self.downloads: list[tuple[str, bytes]] = []  # files sent to this page (name, bytes)
+        self._parts: dict[str, tuple[str, int, dict[int, bytes]]] = {}
         self.frames = 0
         self.closed = False
         self._dec = zstandard.ZstdDecompressor()
@@ -134,6 +136,8 @@ class LightClient:
             self.notifications.append(m)
         elif typ == "TransformControlsMessage" and m.get("name") == HAND:
             self.owner = str(m.get("owner", ""))
+        elif typ in ("FileTransferStartDownload", "FileTransferPart"):
+            self._file_message(m)
         props = m.get("props")
         if "uuid" in m and isinstance(props, dict) and "label" in props:
             if typ != "GuiUpdateMessage":
@@ -142,6 +146,20 @@ class LightClient:
                     self._set_value(m["uuid"], m["value"], now)
             if "content" in props:
                 self.markdown[m["uuid"]] = props["content"]
+
+    def _file_message(self, m: dict[str, Any]) -> None:
+        """A file download (``send_file_download``): a start, then its parts."""
+        key = str(m["transfer_uuid"])
+        if m["type"] == "FileTransferStartDownload":
+            self._parts[key] = (str(m["filename"]), int(m["part_count"]), {})
+            return
+        if key not in self._parts:
+            return
+        name, count, parts = self._parts[key]
+        parts[int(m["part_index"])] = bytes(m["content"])
+        if len(parts) == count:
+            del self._parts[key]
+            self.downloads.append((name, b"".join(parts[i] for i in range(count))))
 
     def _set_value(self, uuid: str, value: Any, now: float) -> None:
         if self.values.get(uuid, object()) != value:

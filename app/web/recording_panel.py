@@ -29,7 +29,6 @@ ends what the recording sees at that tick; Stop still gives a valid session up t
 
 from __future__ import annotations
 
-import re
 import threading
 import time
 from collections.abc import Callable
@@ -52,6 +51,13 @@ from app.session import (
 )
 from app.text import UserError
 from app.web.engine import CommandError
+from app.web.recording_controls import (
+    RecordingControls,
+    csv_file,
+    safe_stem,
+    session_file,
+    video_file,
+)
 from app.web.snapshot import History, Snapshot
 
 
@@ -123,6 +129,7 @@ class StopRecording:
             raise CommandError("recording: not recording")
         engine.recording = None
         session = live.stop()
+        engine.last_session = session
         if self.on_done is not None:
             self.on_done(session)
 
@@ -238,11 +245,6 @@ def frame_text(fr: dict[str, Any]) -> str:
     )
 
 
-def _safe_stem(name: str) -> str:
-    stem = re.sub(r"[^a-z0-9._-]+", "-", name.lower()).strip("-.") or "session"
-    return stem[:60]
-
-
 # ----------------------------------------------------------------------------- GUI
 class RecordingPanel:
     def __init__(self, server: Any, engine: Any, put: Callable, sessions_dir: FsPath) -> None:
@@ -258,39 +260,16 @@ class RecordingPanel:
         self._scrub_cond = threading.Condition()
         gui = server.gui
         with gui.add_folder("Recording", expand_by_default=False):
-            self.name = gui.add_text(
-                "session name", "demo", hint="The name the next recording is saved under."
-            )
-            self.record_btn = gui.add_button(
-                "Record",
-                color="red",
-                hint="Restarts the robot at rest and records everything (pushes, setting "
-                "changes) until Stop recording, for exact replay.",
-            )
-            self.stop_btn = gui.add_button(
-                "Stop recording", disabled=True, hint="Ends the recording in progress."
-            )
-            self.csv_btn = gui.add_button(
-                "Download trajectory CSV",
-                disabled=True,
-                hint="Sends the recording's trajectory, one row per 1 ms tick, as a CSV file.",
-            )
-            self.video_btn = gui.add_button(
-                "Download video",
-                disabled=True,
-                hint="Renders the stopped recording as an MP4 (1280x720, 30 fps) with the "
-                "path, r_d, the TNB frame and the push drawn in; takes a while, the live "
-                "simulation keeps running.",
-            )
+            self.controls = RecordingControls(gui)
+            c = self.controls
+            self.name, self.record_btn, self.stop_btn = c.name, c.record, c.stop
+            self.csv_btn, self.dl_btn, self.message = c.csv, c.download, c.message
+            assert c.video is not None
+            self.video_btn = c.video
             self.save_btn = gui.add_button(
                 "Save session",
                 disabled=True,
                 hint="Saves the recording as a session file in the sessions folder.",
-            )
-            self.dl_btn = gui.add_button(
-                "Download session",
-                disabled=True,
-                hint="Sends the recording's session file (JSON) to your browser.",
             )
             self.pick = gui.add_dropdown(
                 "saved session",
@@ -322,7 +301,7 @@ class RecordingPanel:
                 hint="Leaves the replay and shows the live simulation again.",
             )
             self.frame_md = gui.add_markdown("")
-            self.message = gui.add_markdown(f"sessions: `{self.sessions_dir}`")
+            self.say(f"sessions: `{self.sessions_dir}`")
             from app.web.compare_panel import CompareControls
 
             self.compare = CompareControls(gui, self)
@@ -343,7 +322,7 @@ class RecordingPanel:
         self._scrubber.start()
 
     def say(self, text: str) -> None:
-        self.message.content = text
+        self.controls.say(text)
 
     def _saved_names(self) -> list[str]:
         try:
@@ -356,20 +335,16 @@ class RecordingPanel:
     def _on_record(self, e: Any) -> None:
         def started(s0: float) -> None:
             self.recording = True
-            self.say(f"● **recording** — the simulation restarted at rest at s = {s0:.3f}")
-            self.record_btn.disabled = True
-            self.stop_btn.disabled = False
+            self.controls.show_started(s0)
 
-        self.put(StartRecording(str(self.name.value) or "session", e.client_id, started))
+        self.put(StartRecording(self.controls.session_name(), e.client_id, started))
 
     def _on_stop(self, e: Any) -> None:
         def stopped(session: Session) -> None:
             self.recording = False
             self.session = session
-            self.say(f"■ recorded **{session.duration_s:.2f} s** ({len(session.events)} events)")
-            self.record_btn.disabled = False
-            self.stop_btn.disabled = True
-            for b in (self.csv_btn, self.video_btn, self.save_btn, self.dl_btn, self.last_btn):
+            self.controls.show_stopped(session.duration_s, len(session.events))
+            for b in (self.save_btn, self.last_btn):
                 b.disabled = False
 
         self.put(StopRecording(e.client_id, stopped))
@@ -390,32 +365,21 @@ class RecordingPanel:
         if self.session is None:
             raise SessionError("session: nothing recorded yet")
         stamp = time.strftime("%Y%m%d-%H%M%S")
-        file = self.sessions_dir / f"{_safe_stem(self.session.name)}-{stamp}.json"
+        file = self.sessions_dir / f"{safe_stem(self.session.name)}-{stamp}.json"
         self.sessions_dir.mkdir(parents=True, exist_ok=True)
         save_session(self.session, file)
         return file
 
     def _worker(self, fn: Callable[[], str], e: Any) -> None:
         """Run a slow action (a replay) off the GUI callback."""
-
-        def run() -> None:
-            try:
-                self.say(fn())
-            except (UserError, OSError) as exc:
-                self.say(f"✗ **Refused:** {exc}")
-                if getattr(e, "client", None) is not None:
-                    e.client.add_notification("Refused", str(exc), auto_close_seconds=6.0,
-                                              color="red")  # fmt: skip
-
-        threading.Thread(target=run, name="guidesim-rec-worker", daemon=True).start()
+        self.controls.in_background(fn, getattr(e, "client", None))
 
     def _on_csv(self, e: Any) -> None:
         def run() -> str:
             if self.session is None:
                 raise SessionError("session: nothing recorded yet")
             self.say("… replaying for the CSV…")
-            data = SessionPlayback(self.session).csv_bytes()
-            name = f"{_safe_stem(self.session.name)}-trajectory.csv"
+            name, data = csv_file(self.session)
             if e.client is not None:
                 e.client.send_file_download(name, data)
             return f"sent {name} ({len(data)} bytes)"
@@ -424,8 +388,6 @@ class RecordingPanel:
 
     def render_video(self) -> tuple[str, bytes]:
         """The last recording as (file name, MP4 bytes); slow, call off the GUI thread."""
-        from app.render.job import render_session_mp4
-
         session = self.session
         if session is None:
             raise SessionError("video: nothing recorded yet")
@@ -436,16 +398,15 @@ class RecordingPanel:
         self.video_btn.disabled = True
         try:
             self.say("… rendering the video: replaying the session…")
-            data = render_session_mp4(
+            return video_file(
                 session,
-                size=self.video_size,
-                progress=lambda f: self.say(f"… rendering the video: {100 * f:.0f} %"),
+                self.video_size,
+                lambda f: self.say(f"… rendering the video: {100 * f:.0f} %"),
             )
         finally:
             with self._lock:
                 self._rendering = False
             self.video_btn.disabled = False
-        return f"{_safe_stem(session.name)}.mp4", data
 
     def _on_video(self, e: Any) -> None:
         def run() -> str:
@@ -470,8 +431,8 @@ class RecordingPanel:
     def _on_download(self, e: Any) -> None:
         if self.session is None or e.client is None:
             return
-        name = f"{_safe_stem(self.session.name)}.json"
-        e.client.send_file_download(name, self.session.to_bytes())
+        name, data = session_file(self.session)
+        e.client.send_file_download(name, data)
         self.say(f"sent {name}")
 
     # -- replay ----------------------------------------------------------------------------
