@@ -324,8 +324,8 @@ class ClassroomApp:
         """A recording's file from session ``sid``'s worker: to the page that asked, if that
         page is the student's own or the teacher's (else refused and logged)."""
         page = self._page_of(file.client_id)
-        if page is None:
-            return  # the page closed meanwhile
+        if page is None or page.panel is None:
+            return  # the page closed (or reloaded) meanwhile
         if page.role != "teacher" and page.sid != sid:
             self._refuse(file.client_id, "another student's recording")
             return
