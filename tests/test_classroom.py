@@ -274,6 +274,7 @@ def test_each_student_records_and_downloads_only_their_own(app: ClassroomApp) ->
     teacher can download either student's recording; an empty one is refused."""
     from app.session import parse_session
     from app.web import commands as cmd
+    from app.web.recording_controls import csv_file
     from app.web.snapshot import hand_point
 
     async def main() -> None:
@@ -320,10 +321,11 @@ def test_each_student_records_and_downloads_only_their_own(app: ClassroomApp) ->
         live_s = dict(zip((sg, sh), [s.s for s in snaps() if s is not None], strict=True))
         files = {}
         for c in (g, h):
-            files[str(c.seat)] = (
-                parse_session(await _download(c, "Download session", ".json")),
-                _csv_rows(await _download(c, "Download trajectory CSV", "-trajectory.csv")),
-            )
+            sess = parse_session(await _download(c, "Download session", ".json"))
+            csv = await _download(c, "Download trajectory CSV", "-trajectory.csv")
+            # Made by `guidesim run` in a child process: the single-robot server's file.
+            assert csv == csv_file(sess)[1]
+            files[str(c.seat)] = (sess, _csv_rows(csv))
         # Each page got its own two files, named after its student, and nothing else.
         assert [n for n, _ in g.downloads] == ["gus.json", "gus-trajectory.csv"]
         assert [n for n, _ in h.downloads] == ["hal.json", "hal-trajectory.csv"]

@@ -12,7 +12,8 @@ each way:
   event holding the session file, addressed to the page that asked.
 
 The page turns the session file into what was asked for (:mod:`app.web.recording_controls`:
-the file itself, or the trajectory CSV by replaying it, bit-identical to the live ticks).
+the file itself, or the trajectory CSV by replaying it, bit-identical to the live ticks, in
+a low-priority child process, one at a time for the class).
 A student page can only ask its own session (the server routes its commands there); the
 teacher may ask any student's.
 """
@@ -25,7 +26,7 @@ from typing import Any
 
 from app.session import parse_session
 from app.web.engine import CommandError
-from app.web.recording_controls import RecordingControls, csv_file, session_file
+from app.web.recording_controls import RecordingControls, csv_file_in_child, session_file
 
 WHAT = ("session", "csv")  # what a download asks for
 
@@ -68,8 +69,8 @@ class FetchRecording:
         engine.outbox.put(RecordingFile(self.client_id, self.what, engine.last_session.to_bytes()))
 
 
-# One replay for a CSV at a time in the whole class: it runs in the web server's process
-# and would otherwise take the cores the students' simulations need.
+# One replay for a CSV at a time in the whole class, in a low-priority child process
+# (about 0.1 s of CPU per second recorded): the students' simulations keep the cores.
 _REPLAYS = threading.Semaphore(1)
 
 
@@ -91,7 +92,7 @@ def deliver(file: RecordingFile, client: Any, say: Any) -> None:
         say("… replaying the recording for the CSV…")
         try:
             with _REPLAYS:
-                name, data = csv_file(session)
+                name, data = csv_file_in_child(session)
             client.send_file_download(name, data)
         except Exception as exc:  # a page that closed, a replay that failed
             say(f"✗ **Refused:** {type(exc).__name__}: {exc}")

@@ -3,10 +3,11 @@
 :class:`LightClient` speaks Viser's protocol like a browser would, without a browser: it
 decodes every frame the server sends (zstd + msgpack), learns the GUI widgets by label and
 its own force gizmo, counts scene refreshes (updates of :data:`REFRESH_NODE`), collects
-notifications and the files the server sends for download, and sends the client → server messages a browser sends (GUI updates, gizmo
-drag start / move / end). It can send values no widget would ever send (NaN, 1e308, a
-string into a number, an unknown dropdown option) and can drop its TCP connection without a
-websocket close handshake (:meth:`LightClient.abort`), like a browser whose network is gone.
+notifications and the files sent for download, and sends the client → server messages a
+browser sends (GUI updates, gizmo drag start / move / end). It can send values no widget
+would ever send (NaN, 1e308, a string into a number, an unknown dropdown option) and can
+drop its TCP connection without a websocket close handshake (:meth:`LightClient.abort`),
+like a browser whose network is gone.
 
 Used by ``guidesim soak`` (:mod:`app.web.soak`) and by ``tests/test_web_faults.py``.
 """

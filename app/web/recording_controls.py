@@ -8,8 +8,10 @@ classroom student page (:mod:`app.classroom.recording`) build the same
 worker process that runs the student's simulation and comes back on request).
 
 The files: :func:`session_file` (the session JSON, ``<name>.json``), :func:`csv_file` (the
-session replayed, bit-identical rows, one per 1 ms tick: ``<name>-trajectory.csv``) and
-:func:`video_file` (``guidesim render`` in a low-priority child process: ``<name>.mp4``).
+session replayed, bit-identical rows, one per 1 ms tick: ``<name>-trajectory.csv``; in a
+thread) or :func:`csv_file_in_child` (the same file from ``guidesim run`` in a low-priority
+child process), and :func:`video_file` (``guidesim render`` in a low-priority child
+process: ``<name>.mp4``).
 """
 
 from __future__ import annotations
@@ -43,6 +45,44 @@ def csv_file(session: Session) -> tuple[str, bytes]:
     """(file name, bytes) of ``trajectory.csv`` of the session: replays it (slow: call off
     the GUI and simulation threads)."""
     return f"{safe_stem(session.name)}-trajectory.csv", SessionPlayback(session).csv_bytes()
+
+
+def csv_file_in_child(
+    session: Session, *, timeout_s: float = 900.0, nice: int = 10
+) -> tuple[str, bytes]:
+    """The same file as :func:`csv_file`, made by ``guidesim run SESSION --no-plots`` in a
+    child process at a lower CPU priority (as :mod:`app.render.job` renders a video): the
+    replay then holds neither the web server's GIL nor the cores the live simulations
+    need first. Costs the child's start-up (a few seconds)."""
+    import os
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path as FsPath
+
+    from app.session import SessionError, save_session
+
+    with tempfile.TemporaryDirectory(prefix="guidesim-csv-") as tmp:
+        src, out = FsPath(tmp) / "session.json", FsPath(tmp) / "out"
+        save_session(session, src)
+        cmd = [sys.executable, "-m", "app.cli", "run", str(src), "--out", str(out), "--no-plots"]
+        try:
+            proc = subprocess.run(
+                cmd,
+                stdin=subprocess.DEVNULL,
+                capture_output=True,
+                text=True,
+                timeout=timeout_s,
+                preexec_fn=lambda: os.nice(nice),
+            )
+        except subprocess.TimeoutExpired:
+            raise SessionError(f"csv: the replay took more than {timeout_s:g} s") from None
+        csv = out / "trajectory.csv"
+        if proc.returncode != 0 or not csv.exists():
+            lines = [x.strip() for x in proc.stderr.splitlines() if x.strip()]
+            why = lines[-1] if lines else f"exit {proc.returncode}"
+            raise SessionError(f"csv: the replay failed: {why}")
+        return f"{safe_stem(session.name)}-trajectory.csv", csv.read_bytes()
 
 
 def video_file(
