@@ -101,3 +101,54 @@ def test_replay_plots_show_the_window_ending_at_the_scrubbed_instant():
     assert np.all(np.diff(series[:, 0]) > 0)
     i = view.pb.index_at(series[0, 0])
     assert series[0, 1] == rows[i, INDEX["s"]]  # s column comes from the recording
+
+
+def test_panel_downloads_the_session_and_its_csv(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """The single-robot Recording panel through a light websocket client: Record, Stop
+    recording, then Download session sends the recorded session file and Download trajectory
+    CSV its replayed rows, one per 1 ms tick."""
+    import asyncio
+    import contextlib
+    import io
+
+    from app.web.bench_serve import _free_port
+    from app.web.faults import LightClient, wait_for
+    from app.web.server import WebApp
+
+    with contextlib.redirect_stdout(None):
+        app = WebApp(
+            load_scenario("helix-cvf"),
+            port=_free_port(),
+            env_map=False,
+            data_dir=str(tmp_path / "paths"),
+        ).start()
+    panel = app.recording_panel
+
+    async def fetch(c: LightClient, label: str) -> tuple[str, bytes]:
+        n = len(c.downloads)
+        await c.click(label)
+        assert await wait_for(lambda: len(c.downloads) > n, 60.0, poll=0.05) is not None
+        return c.downloads[n]
+
+    async def main() -> tuple[tuple[str, bytes], tuple[str, bytes]]:
+        c = LightClient(f"ws://127.0.0.1:{app.port}")
+        await c.connect(timeout=30.0)
+        await c.click("Record")
+        assert await wait_for(lambda: panel.recording, 10.0) is not None
+        await asyncio.sleep(1.0)
+        await c.click("Stop recording")
+        assert await wait_for(lambda: panel.session is not None, 10.0) is not None
+        files = await fetch(c, "Download session"), await fetch(c, "Download trajectory CSV")
+        await c.close()
+        return files
+
+    try:
+        (json_name, json_data), (csv_name, csv_data) = asyncio.run(main())
+    finally:
+        app.stop()
+    session = panel.session
+    assert session is not None and session.ticks > 500
+    assert (json_name, json_data) == ("demo.json", session.to_bytes())
+    assert csv_name == "demo-trajectory.csv"
+    t = np.genfromtxt(io.BytesIO(csv_data), delimiter=",", names=True)["t"]
+    assert len(t) == session.ticks and np.allclose(np.diff(t), session.dt, rtol=0, atol=1e-9)
