@@ -7,9 +7,9 @@ one publisher thread (:meth:`ClassroomApp._publish`) sends every page its scene 
 
 - a page's role comes from its join code (:mod:`app.classroom.gate`): student or teacher;
 - a student's commands go only to that student's session, and only the student kinds
-  (play, pause, reset, push, f_v/f_th and the presets); while the teacher has locked the
-  settings only push and reset pass; while the teacher shows one robot to all, the pages
-  are read-only views of it;
+  (play, pause, reset, push, f_v/f_th, the presets, record and download); while the
+  teacher has locked the settings only push, reset and the recording pass; while the
+  teacher shows one robot to all, the pages are read-only views of it;
 - a teacher-only action from a student connection is refused and logged;
 - a recording (:mod:`app.classroom.recording`) is made in the student's session and sent
   only to that student's page or to the teacher.
