@@ -299,6 +299,15 @@ def test_each_student_records_and_downloads_only_their_own(app: ClassroomApp) ->
             app.hub.sessions[s_].settings.get("recording") is not None for s_ in (sg, sh)
         )
         assert await wait_for(recording, 10.0) is not None
+
+        # The teacher's class table says who is recording.
+        def row(n: str) -> str:
+            tables = [m for m in teacher.markdown.values() if f"| {n} |" in m]
+            lines = tables[-1].splitlines() if tables else []
+            return next((x for x in lines if x.startswith(f"| {n} |")), "")
+
+        shows = lambda: all("(recording)" in row(n) for n in ("Gus", "Hal"))  # noqa: E731
+        assert await wait_for(shows, 10.0) is not None, (row("Gus"), row("Hal"))
         await asyncio.sleep(0.5)
         # Gus pushes along his path's tangent for a second; Hal does not.
         snap = session(app, g).snap

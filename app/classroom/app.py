@@ -400,6 +400,8 @@ class ClassroomApp:
                     note = "(lost)"
                 if self.shown == s.sid:
                     note += " (shown)"
+                if sst is not None and sst.settings.get("recording") is not None:
+                    note += " (recording)"
                 rows.append((s.name, sst.snap if sst else None, bool(sst and sst.pushing), note))
             page.panel.refresh(rows, [s.name for s in self.roster.students()])
             page.panel.message.content = status_line(f"viewing {name}", st.snap)

@@ -131,8 +131,8 @@ class LightClient:
             upd = m.get("updates") or {}
             if "value" in upd:
                 self._set_value(uuid, upd["value"], now)
-            if "content" in upd:
-                self.markdown[uuid] = upd["content"]
+            if "_markdown" in upd:  # a markdown's content
+                self.markdown[uuid] = upd["_markdown"]
         elif typ in ("NotificationShowMessage", "NotificationUpdateMessage"):
             self.notifications.append(m)
         elif typ == "TransformControlsMessage" and m.get("name") == HAND:
@@ -140,13 +140,13 @@ class LightClient:
         elif typ in ("FileTransferStartDownload", "FileTransferPart"):
             self._file_message(m)
         props = m.get("props")
-        if "uuid" in m and isinstance(props, dict) and "label" in props:
-            if typ != "GuiUpdateMessage":
+        if "uuid" in m and isinstance(props, dict):
+            if typ != "GuiUpdateMessage" and "label" in props:
                 self.uuid_of.setdefault(str(props["label"]), m["uuid"])
                 if "value" in m:
                     self._set_value(m["uuid"], m["value"], now)
-            if "content" in props:
-                self.markdown[m["uuid"]] = props["content"]
+            if "_markdown" in props:  # a markdown's content (it has no label)
+                self.markdown[m["uuid"]] = props["_markdown"]
 
     def _file_message(self, m: dict[str, Any]) -> None:
         """A file download (``send_file_download``): a start, then its parts."""
