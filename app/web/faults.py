@@ -3,10 +3,11 @@
 :class:`LightClient` speaks Viser's protocol like a browser would, without a browser: it
 decodes every frame the server sends (zstd + msgpack), learns the GUI widgets by label and
 its own force gizmo, counts scene refreshes (updates of :data:`REFRESH_NODE`), collects
-notifications, and sends the client → server messages a browser sends (GUI updates, gizmo
-drag start / move / end). It can send values no widget would ever send (NaN, 1e308, a
-string into a number, an unknown dropdown option) and can drop its TCP connection without a
-websocket close handshake (:meth:`LightClient.abort`), like a browser whose network is gone.
+notifications and the files sent for download, and sends the client → server messages a
+browser sends (GUI updates, gizmo drag start / move / end). It can send values no widget
+would ever send (NaN, 1e308, a string into a number, an unknown dropdown option) and can
+drop its TCP connection without a websocket close handshake (:meth:`LightClient.abort`),
+like a browser whose network is gone.
 
 Used by ``guidesim soak`` (:mod:`app.web.soak`) and by ``tests/test_web_faults.py``.
 """
@@ -53,6 +54,8 @@ class LightClient:
         self.refresh_times: list[float] = []
         self.notifications: list[dict[str, Any]] = []
         self.markdown: dict[str, str] = {}  # uuid -> content
+        self.downloads: list[tuple[str, bytes]] = []  # files sent to this page (name, bytes)
+        self._parts: dict[str, tuple[str, int, dict[int, bytes]]] = {}
         self.frames = 0
         self.closed = False
         self._dec = zstandard.ZstdDecompressor()
@@ -128,20 +131,36 @@ class LightClient:
             upd = m.get("updates") or {}
             if "value" in upd:
                 self._set_value(uuid, upd["value"], now)
-            if "content" in upd:
-                self.markdown[uuid] = upd["content"]
+            if "_markdown" in upd:  # a markdown's content
+                self.markdown[uuid] = upd["_markdown"]
         elif typ in ("NotificationShowMessage", "NotificationUpdateMessage"):
             self.notifications.append(m)
         elif typ == "TransformControlsMessage" and m.get("name") == HAND:
             self.owner = str(m.get("owner", ""))
+        elif typ in ("FileTransferStartDownload", "FileTransferPart"):
+            self._file_message(m)
         props = m.get("props")
-        if "uuid" in m and isinstance(props, dict) and "label" in props:
-            if typ != "GuiUpdateMessage":
+        if "uuid" in m and isinstance(props, dict):
+            if typ != "GuiUpdateMessage" and "label" in props:
                 self.uuid_of.setdefault(str(props["label"]), m["uuid"])
                 if "value" in m:
                     self._set_value(m["uuid"], m["value"], now)
-            if "content" in props:
-                self.markdown[m["uuid"]] = props["content"]
+            if "_markdown" in props:  # a markdown's content (it has no label)
+                self.markdown[m["uuid"]] = props["_markdown"]
+
+    def _file_message(self, m: dict[str, Any]) -> None:
+        """A file download (``send_file_download``): a start, then its parts."""
+        key = str(m["transfer_uuid"])
+        if m["type"] == "FileTransferStartDownload":
+            self._parts[key] = (str(m["filename"]), int(m["part_count"]), {})
+            return
+        if key not in self._parts:
+            return
+        name, count, parts = self._parts[key]
+        parts[int(m["part_index"])] = bytes(m["content"])
+        if len(parts) == count:
+            del self._parts[key]
+            self.downloads.append((name, b"".join(parts[i] for i in range(count))))
 
     def _set_value(self, uuid: str, value: Any, now: float) -> None:
         if self.values.get(uuid, object()) != value:
