@@ -74,12 +74,37 @@ def _polyline_distance(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
         k = np.argmin(d2, axis=1)
         best = np.full(len(p), np.inf)
         for lo in (k - 1, k):
-            lo = np.clip(lo, 0, len(vertices) - 2)
-            v0, v1 = vertices[lo], vertices[lo + 1]
-            seg = v1 - v0
-            u = np.clip(((p - v0) * seg).sum(axis=1) / (seg * seg).sum(axis=1), 0.0, 1.0)
-            best = np.minimum(best, np.linalg.norm(p - (v0 + u[:, None] * seg), axis=1))
+            best = np.minimum(best, _to_segments(p, vertices, lo))
         out[a : a + 256] = best
+    return out
+
+
+def _to_segments(p: np.ndarray, vertices: np.ndarray, lo: np.ndarray) -> np.ndarray:
+    """Distance of each point ``p[i]`` to the segment ``vertices[lo[i]] → vertices[lo[i]+1]``."""
+    lo = np.clip(lo, 0, len(vertices) - 2)
+    v0, v1 = vertices[lo], vertices[lo + 1]
+    seg = v1 - v0
+    u = np.clip(((p - v0) * seg).sum(axis=1) / (seg * seg).sum(axis=1), 0.0, 1.0)
+    return np.linalg.norm(p - (v0 + u[:, None] * seg), axis=1)
+
+
+def _polyline_distance_coarse_to_fine(
+    points: np.ndarray, vertices: np.ndarray, stride: int = 40
+) -> np.ndarray:
+    """The same distance, found in two passes: the nearest of every ``stride``-th vertex by
+    brute force, then every segment within one coarse spacing either side of it. Exact as
+    long as each point is much nearer the path than the path is to itself elsewhere (a
+    helix turn is centimetres from the next; the tool stays within a millimetre); the
+    test checks it against the one-pass brute force on a subset."""
+    coarse = vertices[::stride]
+    out = np.empty(len(points))
+    for a in range(0, len(points), 1024):
+        p = points[a : a + 1024]
+        k = np.argmin(((p[:, None, :] - coarse[None, :, :]) ** 2).sum(axis=2), axis=1) * stride
+        best = np.full(len(p), np.inf)
+        for j in range(-stride, stride + 1):
+            best = np.minimum(best, _to_segments(p, vertices, k + j))
+        out[a : a + 1024] = best
     return out
 
 
@@ -101,7 +126,10 @@ def test_helix_summary_against_independent_numbers(name, helix_runs, tmp_path):
     xyz = data[:, [col["x"], col["y"], col["z"]]]
     # the helix sampled densely (40 001 points, 31 µm apart: polyline error < 1e-9 m)
     vertices = run.scenario.path.positions(np.linspace(0.0, 1.0, 40_001))
-    rmse = _rms_mm(_polyline_distance(xyz, vertices))
+    dist = _polyline_distance_coarse_to_fine(xyz, vertices)
+    subset = slice(None, None, 97)  # the fast search agrees with brute force, point by point
+    np.testing.assert_allclose(dist[subset], _polyline_distance(xyz[subset], vertices), atol=1e-12)
+    rmse = _rms_mm(dist)
     assert run.summary["rmse_path_mm"] == pytest.approx(rmse, rel=1e-4, abs=1e-6)
     cart = xyz - data[:, [col["xd"], col["yd"], col["zd"]]]
     ours = np.sqrt(np.mean(cart**2, axis=0)) * 1e3
