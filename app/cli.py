@@ -20,6 +20,10 @@ import json
 import os
 import sys
 from pathlib import Path as FsPath
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from app.plot_child import PlotChild
 
 EXIT_BAD_INPUT = 2
 
@@ -83,13 +87,31 @@ def _cmd_run_session(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    # The plotting process starts first: it imports matplotlib while this one imports
+    # MuJoCo and simulates (app.plot_child); it is stopped if the run fails.
+    from app.plot_child import PlotChild
+
+    child = None if args.no_plots else PlotChild.start()
+    try:
+        code = _cmd_run(args, child)
+    except BaseException:
+        if child is not None:
+            child.abandon()
+        raise
+    return code
+
+
+def _cmd_run(args: argparse.Namespace, child: PlotChild | None) -> int:
     from app.plugin_args import resolve_one
+    from app.run_figures import REF_SAMPLES
     from app.runner import make_config, run_scenario, write_outputs
     from app.scenario import load_scenario
     from app.session import is_session_file
     from app.settings import parse_set_args
 
     if is_session_file(args.scenario):  # session recordings replay (app.session)
+        if child is not None:
+            child.abandon()  # a replay plots in-process (app.session)
         return _cmd_run_session(args)
     inner = resolve_one(args.inner, "inner", "smc")  # a plug-in is loaded (and checked) here
     admittance = resolve_one(args.admittance, "admittance", "paper")
@@ -105,9 +127,16 @@ def cmd_run(args: argparse.Namespace) -> int:
         admittance=admittance,
         profile_name=args.realism,
     )
-    result = run_scenario(scenario, config, _progress_bar(scenario.name))
     out = FsPath(args.out)
-    write_outputs(result, out, plots=not args.no_plots)
+    if child is not None:  # the child builds the figures while this process simulates
+        child.setup(scenario.name, out, scenario.path.sample(REF_SAMPLES))
+    result = run_scenario(
+        scenario,
+        config,
+        _progress_bar(scenario.name),
+        on_rows=None if child is None else child.rows,
+    )
+    write_outputs(result, out, plots=not args.no_plots, plot_child=child)
     s = result.summary
     cart = ", ".join(f"{v:.4f}" for v in s["rmse_cart_mm"])
     print(

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path as FsPath
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from app.simulation import SimConfig, Simulation
 from controllers import ControllerParams
 from controllers.extensions import extensions
 from controllers.registry import resolve_admittance, resolve_inner
+
+if TYPE_CHECKING:
+    from app.plot_child import PlotChild
 
 
 @dataclass
@@ -71,8 +75,12 @@ def run_scenario(
     config: SimConfig,
     progress=None,  # type: ignore[no-untyped-def]
     simulation_cls: type[Simulation] = Simulation,
+    on_rows: Callable[[np.ndarray], None] | None = None,
 ) -> RunResult:
-    """Run headless; ``simulation_cls`` lets a study swap a part (e.g. the admittance law)."""
+    """Run headless; ``simulation_cls`` lets a study swap a part (e.g. the admittance law).
+
+    ``on_rows``: called with the trajectory rows as soon as the simulation ends, before the
+    summary is computed (``guidesim run`` hands them to its plotting process)."""
     n = round(scenario.duration_s / 0.001) + 1
     sim = simulation_cls(scenario.path, config, scenario.schedule(config.seed), capacity=n)
     wall0 = time.perf_counter()
@@ -80,6 +88,8 @@ def run_scenario(
     wall = time.perf_counter() - wall0
     assert sim.recorder is not None
     rows = sim.recorder.rows.copy()
+    if on_rows is not None:
+        on_rows(rows)
     cond = sim.controller.conditioner
     d = path_distances(rows, scenario.path)  # the summary and the error plot share it
     summary: dict[str, Any] = {
@@ -134,16 +144,29 @@ def _jsonable(obj: Any) -> Any:
     return obj
 
 
-def write_outputs(result: RunResult, out_dir: FsPath, plots: bool = True) -> list[FsPath]:
-    """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots."""
+def write_outputs(
+    result: RunResult,
+    out_dir: FsPath,
+    plots: bool = True,
+    plot_child: PlotChild | None = None,
+) -> list[FsPath]:
+    """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots.
+
+    ``plot_child``: the plotting process that has the run's columns already
+    (:mod:`app.plot_child`); it gets the path error, and this waits for its PNGs."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    if plots and plot_child is not None:
+        assert result.path_error_m is not None
+        plot_child.error(result.path_error_m)
     assert result.sim.recorder is not None
     csv = out_dir / "trajectory.csv"
     result.sim.recorder.write_csv(csv)
     summary = out_dir / "summary.json"
     summary.write_text(json.dumps(result.summary, indent=2) + "\n")
     written = [csv, summary]
-    if plots:
+    if plots and plot_child is not None:
+        written += plot_child.finish()
+    elif plots:
         from app.plots import plot_run
 
         written += plot_run(
