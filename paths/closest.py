@@ -26,7 +26,8 @@ FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
 _NEWTON_ITERS = 64  # max Newton-bisection iterations (bisection needs <= ~55)
-_BLOCK_ELEMS = 1 << 21  # target (points x chords) elements per work block
+_BLOCK_ELEMS = 1 << 16  # (points x chords) elements per work block: 512 kB temporaries stay
+# in the cache and are reused; 1 << 21 (16 MB) ran 3x slower (page faults, cache misses)
 _CHORDS_PER_BLOCK = 16
 _BRUTE_MAX_CHORDS = 256
 

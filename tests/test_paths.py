@@ -195,6 +195,29 @@ def test_distance_against_brute_force(path: Path) -> None:
     assert np.all(brute - got < 1e-5)  # dense grid spacing ~ L / 1e5
 
 
+def test_distance_does_not_depend_on_the_work_block_size(
+    path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The coarse search works on blocks of points (paths.closest._BLOCK_ELEMS, sized for
+    speed): blocks of one point, of a few points and all points at once give the same
+    distances to 1e-12 m (points near and far, more than one block's worth), each attained
+    at its returned s. (The s themselves may differ where two are equally close, as on an
+    overlapping circle, or by ~1e-10 where the distance is flat in s.)"""
+    import paths.closest as closest_mod
+
+    rng = np.random.default_rng(8)
+    s = rng.uniform(0, 1, 3000)
+    pts = path.positions(s) + rng.normal(0, 0.01, (s.size, 3))
+    dists = []
+    for elems in (1, 1 << 10, 1 << 30):
+        monkeypatch.setattr(closest_mod, "_BLOCK_ELEMS", elems)
+        cs, d = path._closest(pts)
+        assert np.abs(np.linalg.norm(path.positions(cs) - pts, axis=1) - d).max() < 1e-12
+        dists.append(d)
+    for d in dists[1:]:
+        assert np.abs(d - dists[0]).max() < 1e-12
+
+
 # ------------------------------------------------------------------ helix
 def test_helix_closed_forms() -> None:
     o, R, n, b0 = np.array([0.24, 0.45, 0.15]), 0.1, 2.0, 0.05
