@@ -3,8 +3,9 @@
 :class:`RunFigures` builds the empty figures (axes, labels, titles) first and draws the data
 when it arrives, in two stages: the path and the time series from the trajectory columns,
 then the error figure from the path error (eq. 23), which is computed later. The stages let
-``guidesim run`` prepare the figures in a child process while the simulation runs
-(:mod:`app.plot_child`); :func:`app.plots.plot_run` runs both stages at once, in-process.
+``guidesim run`` prepare the figures in child processes while the simulation runs, each
+drawing some of them (:mod:`app.plot_child`); :func:`app.plots.plot_run` draws all three,
+in-process.
 
 Figures are made with :class:`matplotlib.figure.Figure` directly, not pyplot: no GUI backend
 is loaded and nothing is kept in pyplot's figure registry (faster, and thread-safe). This
@@ -43,6 +44,7 @@ PLOT_COLUMNS: tuple[str, ...] = (
     "c",
 )
 FIGURE_FILES = ("path3d.png", "timeseries.png", "error.png")
+FIGURE_STEMS = tuple(name.removesuffix(".png") for name in FIGURE_FILES)
 REF_SAMPLES = 400  # points of the reference curve r_p(s) drawn in path3d.png
 
 
@@ -54,62 +56,70 @@ def plot_columns(rows: np.ndarray) -> dict[str, np.ndarray]:
 
 
 class RunFigures:
-    """The figures of one run titled ``title``; axes and labels are made on construction."""
+    """The figures of one run titled ``title``: those named in ``figures`` (stems of
+    :data:`FIGURE_FILES`, all by default); axes and labels are made on construction."""
 
-    def __init__(self, title: str) -> None:
+    def __init__(self, title: str, figures: tuple[str, ...] = FIGURE_STEMS) -> None:
         from matplotlib.figure import Figure
 
+        unknown = set(figures) - set(FIGURE_STEMS)
+        if unknown:
+            raise ValueError(f"unknown figures {sorted(unknown)}; known: {FIGURE_STEMS}")
         self.title = title
-        self._path_fig = Figure(figsize=(6.4, 5.2))
-        ax = self._path_fig.add_subplot(projection="3d")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_zlabel("z [m]")
-        ax.set_title(f"{title}: path")
-        self._path_ax = ax
-
-        self._series_fig = Figure(figsize=(8, 11))
-        axes = self._series_fig.subplots(5, 1, sharex=True)
-        for a, label in zip(
-            axes, ("s [-]", "force TNB [N]", "force base [N]", "v [mm/s]", "c [N s/m]"), strict=True
-        ):
-            a.set_ylabel(label)
-        axes[4].set_xlabel("t [s]")
-        axes[0].set_title(f"{title}: path parameter, forces, speed, damping")
-        self._series_axes = axes
-
-        self._error_fig = Figure(figsize=(8, 6))
-        axes = self._error_fig.subplots(2, 1, sharex=True)
-        axes[0].set_ylabel("path error [mm]")
-        axes[1].set_ylabel("r − r_d [mm]")
-        axes[1].set_xlabel("t [s]")
-        self._error_axes = axes
+        self.figures = figures
+        if "path3d" in figures:
+            self._path_fig = Figure(figsize=(6.4, 5.2))
+            ax = self._path_fig.add_subplot(projection="3d")
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]")
+            ax.set_zlabel("z [m]")
+            ax.set_title(f"{title}: path")
+            self._path_ax = ax
+        if "timeseries" in figures:
+            self._series_fig = Figure(figsize=(8, 11))
+            axes = self._series_fig.subplots(5, 1, sharex=True)
+            labels = ("s [-]", "force TNB [N]", "force base [N]", "v [mm/s]", "c [N s/m]")
+            for a, label in zip(axes, labels, strict=True):
+                a.set_ylabel(label)
+            axes[4].set_xlabel("t [s]")
+            axes[0].set_title(f"{title}: path parameter, forces, speed, damping")
+            self._series_axes = axes
+        if "error" in figures:
+            self._error_fig = Figure(figsize=(8, 6))
+            axes = self._error_fig.subplots(2, 1, sharex=True)
+            axes[0].set_ylabel("path error [mm]")
+            axes[1].set_ylabel("r − r_d [mm]")
+            axes[1].set_xlabel("t [s]")
+            self._error_axes = axes
 
     def draw_path_and_series(
         self, cols: dict[str, np.ndarray], ref: np.ndarray, out_dir: FsPath
     ) -> list[FsPath]:
-        """Write ``path3d.png`` and ``timeseries.png``. ``cols``: the :data:`PLOT_COLUMNS`
-        of the trajectory (N,) each; ``ref``: (M, 3) reference points r_p(s) [m]."""
-        ax = self._path_ax
-        ax.plot(*ref.T, "k--", lw=1, label="reference r_p(s)")
-        ax.plot(cols["x"], cols["y"], cols["z"], "r-", lw=0.8, label="actual r")
-        ax.scatter(*ref[0], c="g", s=25, label="start")
-        ax.scatter(*ref[-1], c="b", s=25, label="goal")
-        ax.legend(loc="upper left", fontsize=8)
-        out = [_save(self._path_fig, out_dir / FIGURE_FILES[0])]
-
-        t = cols["t"]
-        axes = self._series_axes
-        axes[0].plot(t, cols["s"])
-        for name, style in zip(("ft", "fn", "fb"), ("-", "--", ":"), strict=True):
-            axes[1].plot(t, cols[name], style, label=name)
-        axes[1].legend(fontsize=8, ncol=3)
-        for name in ("fx", "fy", "fz"):
-            axes[2].plot(t, cols[name], label=name)
-        axes[2].legend(fontsize=8, ncol=3)
-        axes[3].plot(t, cols["v"] * 1e3)
-        axes[4].plot(t, cols["c"])
-        out.append(_save(self._series_fig, out_dir / FIGURE_FILES[1]))
+        """Write ``path3d.png`` and ``timeseries.png`` (those of :attr:`figures`).
+        ``cols``: the :data:`PLOT_COLUMNS` of the trajectory (N,) each; ``ref``: (M, 3)
+        reference points r_p(s) [m]."""
+        out = []
+        if "path3d" in self.figures:
+            ax = self._path_ax
+            ax.plot(*ref.T, "k--", lw=1, label="reference r_p(s)")
+            ax.plot(cols["x"], cols["y"], cols["z"], "r-", lw=0.8, label="actual r")
+            ax.scatter(*ref[0], c="g", s=25, label="start")
+            ax.scatter(*ref[-1], c="b", s=25, label="goal")
+            ax.legend(loc="upper left", fontsize=8)
+            out.append(_save(self._path_fig, out_dir / FIGURE_FILES[0]))
+        if "timeseries" in self.figures:
+            t = cols["t"]
+            axes = self._series_axes
+            axes[0].plot(t, cols["s"])
+            for name, style in zip(("ft", "fn", "fb"), ("-", "--", ":"), strict=True):
+                axes[1].plot(t, cols[name], style, label=name)
+            axes[1].legend(fontsize=8, ncol=3)
+            for name in ("fx", "fy", "fz"):
+                axes[2].plot(t, cols[name], label=name)
+            axes[2].legend(fontsize=8, ncol=3)
+            axes[3].plot(t, cols["v"] * 1e3)
+            axes[4].plot(t, cols["c"])
+            out.append(_save(self._series_fig, out_dir / FIGURE_FILES[1]))
         return out
 
     def draw_error(

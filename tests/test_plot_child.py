@@ -45,17 +45,22 @@ def test_child_pngs_equal_the_in_process_plots(tmp_path: FsPath) -> None:
         assert a.shape == b.shape and np.array_equal(a, b), name
 
 
-def test_a_failing_child_is_one_line_error() -> None:
-    child = PlotChild.start(
-        [sys.executable, "-c", "import sys; sys.stderr.write('first\\nthe reason\\n'); sys.exit(3)"]
-    )
-    with pytest.raises(PlotError) as err:
-        child.finish()
-    assert str(err.value) == "plots: the reason"
+OK = [sys.executable, "-c", "pass"]
 
 
-def test_a_silent_crash_names_the_exit_code() -> None:
-    child = PlotChild.start([sys.executable, "-c", "import os; os._exit(5)"])
+def test_a_failing_child_is_one_line_error(tmp_path: FsPath) -> None:
+    fail = "import sys; sys.stderr.write('first\\nthe reason\\n'); sys.exit(3)"
+    for commands in ([[sys.executable, "-c", fail], OK], [OK, [sys.executable, "-c", fail]]):
+        child = PlotChild.start(commands)
+        child.setup("x", tmp_path, np.zeros((2, 3)))
+        with pytest.raises(PlotError) as err:
+            child.finish()
+        assert str(err.value) == "plots: the reason"
+
+
+def test_a_silent_crash_names_the_exit_code(tmp_path: FsPath) -> None:
+    child = PlotChild.start([[sys.executable, "-c", "import os; os._exit(5)"], OK])
+    child.setup("x", tmp_path, np.zeros((2, 3)))
     with pytest.raises(PlotError, match="exit code 5"):
         child.finish()
 
@@ -64,12 +69,12 @@ def test_an_abandoned_child_ends_without_writing(tmp_path: FsPath) -> None:
     child = PlotChild.start()
     child.setup("x", tmp_path / "out", np.zeros((2, 3)))
     child.abandon()
-    assert child._proc.returncode is not None
+    assert all(p.popen.returncode is not None for p in child._procs)
     assert not (tmp_path / "out").exists()
 
 
 def test_cli_plot_failure_is_one_line_and_exit_2(tmp_path: FsPath) -> None:
-    """A real failure inside the child: path3d.png cannot be written (it is a directory)."""
+    """A real failure inside a child: path3d.png cannot be written (it is a directory)."""
     scen = tmp_path / "short.json"
     scen.write_text(json.dumps(SHORT))
     out = tmp_path / "out"

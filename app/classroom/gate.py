@@ -25,12 +25,11 @@ import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from http.cookies import SimpleCookie
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from urllib.parse import parse_qs, urlsplit
 
-import websockets.asyncio.server as ws_server
-from websockets.datastructures import Headers
-from websockets.http11 import Response
+if TYPE_CHECKING:  # websockets (and asyncio) load when a server is built, not with the CLI
+    from websockets.http11 import Response
 
 COOKIE = "guidesim_code"
 SEAT_COOKIE = "guidesim_seat"  # a random id per browser: a reload finds its session again
@@ -123,6 +122,9 @@ def request_seat(headers: Any) -> str | None:
 
 
 def _page(status: http.HTTPStatus, title: str, text: str) -> Response:
+    from websockets.datastructures import Headers
+    from websockets.http11 import Response
+
     body = REFUSED_PAGE.format(title=title, text=text).encode()
     headers = Headers()
     headers["Content-Type"] = "text/html; charset=utf-8"
@@ -176,6 +178,8 @@ _patch_lock = threading.Lock()
 def gated_server(gate: Gate) -> Iterator[None]:
     """While a ``viser.ViserServer`` is built inside this block, its websocket server runs
     every request through ``gate`` first (Viser's own page handler comes after)."""
+    import websockets.asyncio.server as ws_server
+
     with _patch_lock:
         original = ws_server.serve
 
