@@ -23,7 +23,7 @@ from pathlib import Path as FsPath
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from app.plot_child import PlotChild
+    from app.output_children import OutputChildren
 
 EXIT_BAD_INPUT = 2
 
@@ -87,21 +87,22 @@ def _cmd_run_session(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    # The plotting process starts first: it imports matplotlib while this one imports
-    # MuJoCo and simulates (app.plot_child); it is stopped if the run fails.
-    from app.plot_child import PlotChild
+    # The output processes start first: they import matplotlib while this one imports
+    # MuJoCo and simulates, and write the CSV and the plots (app.output_children); they
+    # are stopped if the run fails. Without plots, this process writes the CSV itself.
+    from app.output_children import OutputChildren
 
-    child = None if args.no_plots else PlotChild.start()
+    children = None if args.no_plots else OutputChildren.start()
     try:
-        code = _cmd_run(args, child)
+        code = _cmd_run(args, children)
     except BaseException:
-        if child is not None:
-            child.abandon()
+        if children is not None:
+            children.abandon()
         raise
     return code
 
 
-def _cmd_run(args: argparse.Namespace, child: PlotChild | None) -> int:
+def _cmd_run(args: argparse.Namespace, children: OutputChildren | None) -> int:
     from app.plugin_args import resolve_one
     from app.run_figures import REF_SAMPLES
     from app.runner import make_config, run_scenario, write_outputs
@@ -110,8 +111,8 @@ def _cmd_run(args: argparse.Namespace, child: PlotChild | None) -> int:
     from app.settings import parse_set_args
 
     if is_session_file(args.scenario):  # session recordings replay (app.session)
-        if child is not None:
-            child.abandon()  # a replay plots in-process (app.session)
+        if children is not None:
+            children.abandon()  # a replay writes its outputs in-process (app.session)
         return _cmd_run_session(args)
     inner = resolve_one(args.inner, "inner", "smc")  # a plug-in is loaded (and checked) here
     admittance = resolve_one(args.admittance, "admittance", "paper")
@@ -128,15 +129,16 @@ def _cmd_run(args: argparse.Namespace, child: PlotChild | None) -> int:
         profile_name=args.realism,
     )
     out = FsPath(args.out)
-    if child is not None:  # the child builds the figures while this process simulates
-        child.setup(scenario.name, out, scenario.path.sample(REF_SAMPLES))
+    if children is not None:  # they build the figures while this process simulates
+        children.setup(scenario.name, out, scenario.path.sample(REF_SAMPLES))
     result = run_scenario(
         scenario,
         config,
         _progress_bar(scenario.name),
-        on_rows=None if child is None else child.rows,
+        on_rows=None if children is None else children.rows,
+        stream_rows=None if children is None else children.csv_rows,
     )
-    write_outputs(result, out, plots=not args.no_plots, plot_child=child)
+    write_outputs(result, out, plots=not args.no_plots, children=children)
     s = result.summary
     cart = ", ".join(f"{v:.4f}" for v in s["rmse_cart_mm"])
     print(

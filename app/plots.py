@@ -1,7 +1,7 @@
 """PNG plots of one run (``guidesim run`` without ``--no-plots``), in this process.
 
 The figures themselves are :class:`app.run_figures.RunFigures`; ``guidesim run`` draws them
-in a child process instead (:mod:`app.plot_child`), with the same code.
+in child processes instead (:mod:`app.output_children`), with the same code.
 """
 
 from __future__ import annotations

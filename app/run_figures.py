@@ -4,7 +4,7 @@
 when it arrives, in two stages: the path and the time series from the trajectory columns,
 then the error figure from the path error (eq. 23), which is computed later. The stages let
 ``guidesim run`` prepare the figures in child processes while the simulation runs, each
-drawing some of them (:mod:`app.plot_child`); :func:`app.plots.plot_run` draws all three,
+drawing some of them (:mod:`app.output_children`); :func:`app.plots.plot_run` draws all three,
 in-process.
 
 Figures are made with :class:`matplotlib.figure.Figure` directly, not pyplot: no GUI backend
@@ -24,7 +24,7 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-#: trajectory columns (app.recorder.COLUMNS names) the figures show
+#: trajectory columns (app.columns.COLUMNS names) the figures show
 PLOT_COLUMNS: tuple[str, ...] = (
     "t",
     "s",
@@ -50,7 +50,7 @@ REF_SAMPLES = 400  # points of the reference curve r_p(s) drawn in path3d.png
 
 def plot_columns(rows: np.ndarray) -> dict[str, np.ndarray]:
     """The :data:`PLOT_COLUMNS` of trajectory rows (N, len(COLUMNS)), (N,) each."""
-    from app.recorder import INDEX  # loaded by whoever has rows (numba: not in a plot child)
+    from app.columns import INDEX
 
     return {name: np.ascontiguousarray(rows[:, INDEX[name]]) for name in PLOT_COLUMNS}
 

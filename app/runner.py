@@ -22,7 +22,7 @@ from controllers.extensions import extensions
 from controllers.registry import resolve_admittance, resolve_inner
 
 if TYPE_CHECKING:
-    from app.plot_child import PlotChild
+    from app.output_children import OutputChildren
 
 
 @dataclass
@@ -70,24 +70,48 @@ def make_config(
     return SimConfig(params=params, realism=real, inner=inner, seed=seed, admittance=admittance)
 
 
+STREAM_BLOCK = 5000  # rows per block handed to ``stream_rows`` during a run
+
+
 def run_scenario(
     scenario: Scenario,
     config: SimConfig,
     progress=None,  # type: ignore[no-untyped-def]
     simulation_cls: type[Simulation] = Simulation,
     on_rows: Callable[[np.ndarray], None] | None = None,
+    stream_rows: Callable[[np.ndarray], None] | None = None,
 ) -> RunResult:
     """Run headless; ``simulation_cls`` lets a study swap a part (e.g. the admittance law).
 
-    ``on_rows``: called with the trajectory rows as soon as the simulation ends, before the
-    summary is computed (``guidesim run`` hands them to its plotting process)."""
+    ``stream_rows``: called during the run with each new block of recorded rows (about
+    :data:`STREAM_BLOCK`, at a progress call) and with the rest when the run ends: every row
+    once, in order (``guidesim run`` has the CSV formatted in a child process meanwhile).
+    ``on_rows``: called with all the trajectory rows as soon as the simulation ends, before
+    the summary is computed (``guidesim run`` hands them to its plotting processes)."""
     n = round(scenario.duration_s / 0.001) + 1
     sim = simulation_cls(scenario.path, config, scenario.schedule(config.seed), capacity=n)
+    recorder = sim.recorder
+    assert recorder is not None
+    sent = 0
+
+    def stream(final: bool = False) -> None:
+        nonlocal sent
+        assert recorder.n >= sent, "the recorder restarted during a run"
+        if stream_rows is not None and (recorder.n - sent >= STREAM_BLOCK or final):
+            stream_rows(recorder.rows[sent:])
+            sent = recorder.n
+
+    def progress_and_stream(i: int, total: int) -> None:
+        if progress is not None:
+            progress(i, total)
+        stream()
+
     wall0 = time.perf_counter()
-    sim.run(scenario.duration_s, progress)
+    sim.run(scenario.duration_s, progress_and_stream if stream_rows is not None else progress)
+    stream(final=True)
     wall = time.perf_counter() - wall0
-    assert sim.recorder is not None
-    rows = sim.recorder.rows.copy()
+    rows = recorder.rows.copy()
+    assert stream_rows is None or sent == len(rows)
     if on_rows is not None:
         on_rows(rows)
     cond = sim.controller.conditioner
@@ -148,25 +172,27 @@ def write_outputs(
     result: RunResult,
     out_dir: FsPath,
     plots: bool = True,
-    plot_child: PlotChild | None = None,
+    children: OutputChildren | None = None,
 ) -> list[FsPath]:
     """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots.
 
-    ``plot_child``: the plotting process that has the run's columns already
-    (:mod:`app.plot_child`); it gets the path error, and this waits for its PNGs."""
+    ``children``: the output processes that were streamed the run's rows
+    (:mod:`app.output_children`); they get the path error and finish the CSV and the PNGs
+    (``plots`` must be True), and this waits for them."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    if plots and plot_child is not None:
-        assert result.path_error_m is not None
-        plot_child.error(result.path_error_m)
+    summary = out_dir / "summary.json"
+    if children is not None:
+        assert plots and result.path_error_m is not None
+        children.error(result.path_error_m)
+        summary.write_text(json.dumps(result.summary, indent=2) + "\n")
+        csv, *pngs = children.finish()
+        return [csv, summary, *pngs]
     assert result.sim.recorder is not None
     csv = out_dir / "trajectory.csv"
     result.sim.recorder.write_csv(csv)
-    summary = out_dir / "summary.json"
     summary.write_text(json.dumps(result.summary, indent=2) + "\n")
     written = [csv, summary]
-    if plots and plot_child is not None:
-        written += plot_child.finish()
-    elif plots:
+    if plots:
         from app.plots import plot_run
 
         written += plot_run(
