@@ -299,6 +299,11 @@ def main(argv: list[str] | None = None) -> int:
     process ends as soon as the command has finished and its output is flushed (see
     :func:`_exit_now`); with ``argv`` (tests, scripts) it returns the exit code."""
     args = build_parser().parse_args(argv)  # --help and usage errors exit here, imports-free
+    if argv is None and args.command == "run":
+        # One command per process, and `run` renders nothing: MuJoCo need not load an
+        # OpenGL library (glfw) when it is imported (~50 ms). Not done for in-process
+        # callers, who may render later in the same process (app.render picks EGL then).
+        os.environ.setdefault("MUJOCO_GL", "disable")
     code = _main(args)
     if argv is None and not getattr(args, "normal_exit", False):
         _exit_now(code)
