@@ -45,6 +45,7 @@ import numpy as np
 from app.text import UserError
 
 EXIT_FAILED = 1
+_PYTHONPATH = os.environ.get("PYTHONPATH", "")
 CSV_FILE = "trajectory.csv"
 #: what each child makes, in the order they start: "csv" and the figures it draws (stems
 #: of app.run_figures.FIGURE_FILES)
@@ -62,8 +63,10 @@ class _Proc:
     def __init__(self, cmd: list[str], jobs: tuple[str, ...]) -> None:
         self.jobs = jobs
         self.stderr = tempfile.TemporaryFile()  # noqa: SIM115 (closed by reason/abandon)
+        root = str(FsPath(__file__).resolve().parents[1])  # the directory holding app/
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, (root, _PYTHONPATH)))}
         self.popen = subprocess.Popen(
-            cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self.stderr
+            cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self.stderr, env=env
         )
 
     def send(self, msg: tuple[Any, ...]) -> None:
@@ -101,7 +104,12 @@ class OutputChildren:
     def start(cls, commands: list[list[str]] | None = None) -> OutputChildren:
         """Start the first child. ``commands`` replace the children's command lines (one
         per :data:`GROUPS` entry; tests start failing ones)."""
-        return cls(commands or [[sys.executable, "-m", "app.output_children", *g] for g in GROUPS])
+        # -P (Python 3.11+): the working directory does not go first on the child's path (an
+        # unrelated ./app would win); this package's root is on its PYTHONPATH (see _Proc)
+        safe = ["-P"] if sys.version_info >= (3, 11) else []
+        return cls(
+            commands or [[sys.executable, *safe, "-m", "app.output_children", *g] for g in GROUPS]
+        )
 
     def setup(self, title: str, out_dir: FsPath, ref: np.ndarray) -> None:
         """The figures' title, the output directory (made when the first rows arrive) and

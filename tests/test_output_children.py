@@ -118,3 +118,21 @@ def test_cli_plot_failure_is_one_line_and_exit_2(tmp_path: FsPath) -> None:
     assert "path3d.png" in lines[0]
     assert (out / "summary.json").exists()
     assert len((out / "trajectory.csv").read_text().splitlines()) == 501
+
+
+def test_children_import_this_app_not_one_in_the_working_directory(tmp_path: FsPath) -> None:
+    """Run from a directory that holds another ``app`` package: the children still run this
+    one (the parent is started with -P so that it does too)."""
+    scen = tmp_path / "short.json"
+    scen.write_text(json.dumps(SHORT))
+    (tmp_path / "app").mkdir()
+    (tmp_path / "app" / "__init__.py").write_text("raise SystemExit('the wrong app')\n")
+    res = subprocess.run(
+        [sys.executable, "-P", "-m", "app.cli", "run", str(scen), "--out", "out"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "out" / "error.png").exists()
