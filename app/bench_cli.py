@@ -8,7 +8,10 @@ Each is run ``runs`` times as a fresh subprocess of this Python (``-m app.cli``,
 entry point as the installed ``guidesim``); the best run (the least disturbed by other
 work on the machine) and the median are reported. The first run of each also warms the
 numba cache and the OS file cache and is not counted. The CPU time (user + system) of each
-child is reported too: on a busy machine it stays close to the idle wall time.
+child is reported too, its own output processes included (``guidesim run`` writes the CSV
+and the plots in two children while it simulates, :mod:`app.output_children`): on a busy
+machine it stays close to the idle wall time. On two idle cores the wall time of ``run``
+is below its CPU time, as the children work while the simulation runs.
 """
 
 from __future__ import annotations
