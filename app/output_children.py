@@ -34,9 +34,12 @@ from __future__ import annotations
 import contextlib
 import os
 import pickle
+import queue
 import subprocess
 import sys
 import tempfile
+import threading
+from collections.abc import Iterator
 from pathlib import Path as FsPath
 from typing import Any, BinaryIO
 
@@ -181,17 +184,43 @@ def _partial(out_dir: FsPath) -> FsPath:
     return out_dir / (CSV_FILE + ".partial")
 
 
+def _messages(stdin: BinaryIO) -> Iterator[tuple[Any, ...]]:
+    """The parent's messages in order, until the end of its input. A thread reads them as
+    they come, so the parent's writes never wait for this process to finish a job (the
+    simulation would stall on a full pipe)."""
+    box: queue.SimpleQueue[tuple[Any, ...] | BaseException | None] = queue.SimpleQueue()
+
+    def read() -> None:
+        try:
+            while True:
+                box.put(pickle.load(stdin))
+        except EOFError:
+            box.put(None)
+        except BaseException as exc:  # handed to the main thread
+            box.put(exc)
+
+    def in_order() -> Iterator[tuple[Any, ...]]:
+        while (msg := box.get()) is not None:
+            if isinstance(msg, BaseException):
+                raise msg
+            yield msg
+
+    threading.Thread(target=read, name="read-parent", daemon=True).start()  # now, not lazily
+    return in_order()
+
+
 def _serve(stdin: BinaryIO, jobs: tuple[str, ...]) -> None:
     """A child's side: act on the messages in order (``jobs``: see :data:`GROUPS`)."""
+    messages = _messages(stdin)  # reading starts now, before the imports
     import matplotlib.figure  # noqa: F401  (imported now, while the parent simulates)
 
     from app.columns import CSV_HEADER, csv_lines
     from app.run_figures import RunFigures
 
-    try:
-        kind, title, out = pickle.load(stdin)
-    except EOFError:
+    first = next(messages, None)
+    if first is None:
         return  # the parent ended before a run began
+    kind, title, out = first
     assert kind == "setup"
     figures = tuple(j for j in jobs if j != "csv")
     figs = RunFigures(title, figures)
@@ -200,11 +229,7 @@ def _serve(stdin: BinaryIO, jobs: tuple[str, ...]) -> None:
     cols: dict[str, np.ndarray] = {}
     failed: Exception | None = None  # a figure that failed: the CSV is still completed
     try:
-        while True:
-            try:
-                msg = pickle.load(stdin)
-            except EOFError:
-                break
+        for msg in messages:
             if msg[0] == "csv":
                 if csv is None:
                     csv = open(_partial(out_dir), "w")  # noqa: SIM115 (closed at csv-end)

@@ -58,6 +58,36 @@ def test_children_write_what_this_process_writes(tmp_path: FsPath) -> None:
         assert a.shape == b.shape and np.array_equal(a, b), name
 
 
+def test_the_parent_never_waits_for_a_busy_child() -> None:
+    """A child reads its input in a thread: blocks of rows far larger than a pipe's buffer
+    are all written while nothing has been taken out yet (else the simulation would stall
+    on the pipe whenever the child is still formatting the previous block)."""
+    import os
+    import pickle
+    import threading
+
+    from app.output_children import _messages
+
+    r, w = os.pipe()
+    with open(r, "rb") as rf, open(w, "wb") as wf:
+        messages = _messages(rf)  # not iterated yet: a busy child
+        block = np.zeros((STREAM_BLOCK, 39))
+
+        def write() -> None:
+            for i in range(4):
+                pickle.dump(("csv", block + i), wf, protocol=pickle.HIGHEST_PROTOCOL)
+            wf.flush()
+
+        writer = threading.Thread(target=write, daemon=True)
+        writer.start()
+        writer.join(timeout=60)
+        assert not writer.is_alive(), "the writer waited for the reader"
+        wf.close()
+        got = list(messages)
+    assert [m[0] for m in got] == ["csv"] * 4
+    assert [float(m[1][0, 0]) for m in got] == [0.0, 1.0, 2.0, 3.0]
+
+
 OK = [sys.executable, "-c", "pass"]
 
 
