@@ -48,6 +48,7 @@ import numpy as np
 from app.text import UserError
 
 EXIT_FAILED = 1
+NICE = 5  # the children's niceness increment (Unix)
 _PYTHONPATH = os.environ.get("PYTHONPATH", "")
 CSV_FILE = "trajectory.csv"
 #: what each child makes, in the order they start: "csv" and the figures it draws (stems
@@ -261,6 +262,10 @@ def _serve(stdin: BinaryIO, jobs: tuple[str, ...]) -> None:
 
 def main(argv: list[str]) -> int:
     """``python -m app.output_children JOB...``: ``csv`` and/or figure stems."""
+    if hasattr(os, "nice"):  # the simulating parent first when cores are scarce: it is
+        # the critical path (the simulation, then the path error that error.png needs)
+        with contextlib.suppress(OSError):
+            os.nice(NICE)
     try:
         _serve(sys.stdin.buffer, tuple(argv))
     except Exception as exc:  # one line for the parent's OutputError, never a traceback
