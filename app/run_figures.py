@@ -141,7 +141,15 @@ class RunFigures:
 
 
 def _save(fig: Figure, file: FsPath) -> FsPath:
+    # A legend lies inside its axes, so it cannot move the layout: leaving it out of
+    # tight_layout skips a search for the "best" place among the 30 000-point lines (the
+    # draw still makes it; the PNG is the same, pixel for pixel).
+    legends = [leg for ax in fig.axes if (leg := ax.get_legend()) is not None]
+    for leg in legends:
+        leg.set_in_layout(False)
     fig.tight_layout()
+    for leg in legends:
+        leg.set_in_layout(True)
     # zlib level 1: a few percent larger files, several times faster to encode
     fig.savefig(file, dpi=110, pil_kwargs={"compress_level": 1})
     return file

@@ -110,10 +110,10 @@ def run_scenario(
     sim.run(scenario.duration_s, progress_and_stream if stream_rows is not None else progress)
     stream(final=True)
     wall = time.perf_counter() - wall0
+    assert stream_rows is None or sent == recorder.n
+    if on_rows is not None:  # before the copy below: the plotting processes start sooner
+        on_rows(recorder.rows)
     rows = recorder.rows.copy()
-    assert stream_rows is None or sent == len(rows)
-    if on_rows is not None:
-        on_rows(rows)
     cond = sim.controller.conditioner
     d = path_distances(rows, scenario.path)  # the summary and the error plot share it
     summary: dict[str, Any] = {
