@@ -139,7 +139,10 @@ class OutputChildren:
         from app.run_figures import plot_columns
 
         self._out_dir.mkdir(parents=True, exist_ok=True)
-        self._send(("series", plot_columns(rows), self._ref), "path3d", "timeseries")
+        for p in self._procs:  # each child gets the columns of its own figures
+            figures = tuple(j for j in p.jobs if j != "csv")
+            if figures:
+                p.send(("series", plot_columns(rows, figures), self._ref))
 
     def error(self, path_error_m: np.ndarray) -> None:
         """Eq. (23) per row [m], to the child that draws ``error.png`` only (another could

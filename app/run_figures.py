@@ -48,11 +48,25 @@ FIGURE_STEMS = tuple(name.removesuffix(".png") for name in FIGURE_FILES)
 REF_SAMPLES = 400  # points of the reference curve r_p(s) drawn in path3d.png
 
 
-def plot_columns(rows: np.ndarray) -> dict[str, np.ndarray]:
-    """The :data:`PLOT_COLUMNS` of trajectory rows (N, len(COLUMNS)), (N,) each."""
+#: the columns each figure shows
+FIGURE_COLUMNS: dict[str, tuple[str, ...]] = {
+    "path3d": ("x", "y", "z"),
+    "timeseries": ("t", "s", "ft", "fn", "fb", "fx", "fy", "fz", "v", "c"),
+    "error": ("t", "x", "y", "z", "xd", "yd", "zd"),
+}
+
+
+def plot_columns(rows: np.ndarray, figures: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
+    """The :data:`PLOT_COLUMNS` of trajectory rows (N, len(COLUMNS)), (N,) each; only those
+    the named ``figures`` show if given."""
     from app.columns import INDEX
 
-    return {name: np.ascontiguousarray(rows[:, INDEX[name]]) for name in PLOT_COLUMNS}
+    names = (
+        PLOT_COLUMNS
+        if figures is None
+        else [c for c in PLOT_COLUMNS if any(c in FIGURE_COLUMNS[f] for f in figures)]
+    )
+    return {name: np.ascontiguousarray(rows[:, INDEX[name]]) for name in names}
 
 
 class RunFigures:
