@@ -20,6 +20,10 @@ import json
 import os
 import sys
 from pathlib import Path as FsPath
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from app.output_children import OutputChildren
 
 EXIT_BAD_INPUT = 2
 
@@ -83,13 +87,32 @@ def _cmd_run_session(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    # The output processes start first: they import matplotlib while this one imports
+    # MuJoCo and simulates, and write the CSV and the plots (app.output_children); they
+    # are stopped if the run fails. Without plots, this process writes the CSV itself.
+    from app.output_children import OutputChildren
+
+    children = None if args.no_plots else OutputChildren.start()
+    try:
+        code = _cmd_run(args, children)
+    except BaseException:
+        if children is not None:
+            children.abandon()
+        raise
+    return code
+
+
+def _cmd_run(args: argparse.Namespace, children: OutputChildren | None) -> int:
     from app.plugin_args import resolve_one
+    from app.run_figures import REF_SAMPLES
     from app.runner import make_config, run_scenario, write_outputs
     from app.scenario import load_scenario
     from app.session import is_session_file
     from app.settings import parse_set_args
 
     if is_session_file(args.scenario):  # session recordings replay (app.session)
+        if children is not None:
+            children.abandon()  # a replay writes its outputs in-process (app.session)
         return _cmd_run_session(args)
     inner = resolve_one(args.inner, "inner", "smc")  # a plug-in is loaded (and checked) here
     admittance = resolve_one(args.admittance, "admittance", "paper")
@@ -105,9 +128,17 @@ def cmd_run(args: argparse.Namespace) -> int:
         admittance=admittance,
         profile_name=args.realism,
     )
-    result = run_scenario(scenario, config, _progress_bar(scenario.name))
     out = FsPath(args.out)
-    write_outputs(result, out, plots=not args.no_plots)
+    if children is not None:  # they build the figures while this process simulates
+        children.setup(scenario.name, out, scenario.path.sample(REF_SAMPLES))
+    result = run_scenario(
+        scenario,
+        config,
+        _progress_bar(scenario.name),
+        on_rows=None if children is None else children.rows,
+        stream_rows=None if children is None else children.csv_rows,
+    )
+    write_outputs(result, out, plots=not args.no_plots, children=children)
     s = result.summary
     cart = ", ".join(f"{v:.4f}" for v in s["rmse_cart_mm"])
     print(
@@ -268,6 +299,11 @@ def main(argv: list[str] | None = None) -> int:
     process ends as soon as the command has finished and its output is flushed (see
     :func:`_exit_now`); with ``argv`` (tests, scripts) it returns the exit code."""
     args = build_parser().parse_args(argv)  # --help and usage errors exit here, imports-free
+    if argv is None and args.command == "run":
+        # One command per process, and `run` renders nothing: MuJoCo need not load an
+        # OpenGL library (glfw) when it is imported (~50 ms). Not done for in-process
+        # callers, who may render later in the same process (app.render picks EGL then).
+        os.environ.setdefault("MUJOCO_GL", "disable")
     code = _main(args)
     if argv is None and not getattr(args, "normal_exit", False):
         _exit_now(code)

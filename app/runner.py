@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path as FsPath
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from app.simulation import SimConfig, Simulation
 from controllers import ControllerParams
 from controllers.extensions import extensions
 from controllers.registry import resolve_admittance, resolve_inner
+
+if TYPE_CHECKING:
+    from app.output_children import OutputChildren
 
 
 @dataclass
@@ -66,20 +70,50 @@ def make_config(
     return SimConfig(params=params, realism=real, inner=inner, seed=seed, admittance=admittance)
 
 
+STREAM_BLOCK = 5000  # rows per block handed to ``stream_rows`` during a run
+
+
 def run_scenario(
     scenario: Scenario,
     config: SimConfig,
     progress=None,  # type: ignore[no-untyped-def]
     simulation_cls: type[Simulation] = Simulation,
+    on_rows: Callable[[np.ndarray], None] | None = None,
+    stream_rows: Callable[[np.ndarray], None] | None = None,
 ) -> RunResult:
-    """Run headless; ``simulation_cls`` lets a study swap a part (e.g. the admittance law)."""
+    """Run headless; ``simulation_cls`` lets a study swap a part (e.g. the admittance law).
+
+    ``stream_rows``: called during the run with each new block of recorded rows (about
+    :data:`STREAM_BLOCK`, at a progress call) and with the rest when the run ends: every row
+    once, in order (``guidesim run`` has the CSV formatted in a child process meanwhile).
+    ``on_rows``: called with all the trajectory rows as soon as the simulation ends, before
+    the summary is computed (``guidesim run`` hands them to its plotting processes)."""
     n = round(scenario.duration_s / 0.001) + 1
     sim = simulation_cls(scenario.path, config, scenario.schedule(config.seed), capacity=n)
+    recorder = sim.recorder
+    assert recorder is not None
+    sent = 0
+
+    def stream(final: bool = False) -> None:
+        nonlocal sent
+        assert recorder.n >= sent, "the recorder restarted during a run"
+        if stream_rows is not None and (recorder.n - sent >= STREAM_BLOCK or final):
+            stream_rows(recorder.rows[sent:])
+            sent = recorder.n
+
+    def progress_and_stream(i: int, total: int) -> None:
+        if progress is not None:
+            progress(i, total)
+        stream()
+
     wall0 = time.perf_counter()
-    sim.run(scenario.duration_s, progress)
+    sim.run(scenario.duration_s, progress_and_stream if stream_rows is not None else progress)
+    stream(final=True)
     wall = time.perf_counter() - wall0
-    assert sim.recorder is not None
-    rows = sim.recorder.rows.copy()
+    assert stream_rows is None or sent == recorder.n
+    if on_rows is not None:  # before the copy below: the plotting processes start sooner
+        on_rows(recorder.rows)
+    rows = recorder.rows.copy()
     cond = sim.controller.conditioner
     d = path_distances(rows, scenario.path)  # the summary and the error plot share it
     summary: dict[str, Any] = {
@@ -134,13 +168,28 @@ def _jsonable(obj: Any) -> Any:
     return obj
 
 
-def write_outputs(result: RunResult, out_dir: FsPath, plots: bool = True) -> list[FsPath]:
-    """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots."""
+def write_outputs(
+    result: RunResult,
+    out_dir: FsPath,
+    plots: bool = True,
+    children: OutputChildren | None = None,
+) -> list[FsPath]:
+    """``trajectory.csv``, ``summary.json`` and (unless ``plots`` is False) PNG plots.
+
+    ``children``: the output processes that were streamed the run's rows
+    (:mod:`app.output_children`); they get the path error and finish the CSV and the PNGs
+    (``plots`` must be True), and this waits for them."""
     out_dir.mkdir(parents=True, exist_ok=True)
+    summary = out_dir / "summary.json"
+    if children is not None:
+        assert plots and result.path_error_m is not None
+        children.error(result.path_error_m)
+        summary.write_text(json.dumps(result.summary, indent=2) + "\n")
+        csv, *pngs = children.finish()
+        return [csv, summary, *pngs]
     assert result.sim.recorder is not None
     csv = out_dir / "trajectory.csv"
     result.sim.recorder.write_csv(csv)
-    summary = out_dir / "summary.json"
     summary.write_text(json.dumps(result.summary, indent=2) + "\n")
     written = [csv, summary]
     if plots:
