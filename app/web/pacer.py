@@ -15,32 +15,41 @@ from collections import deque
 from app.web import commands as cmd
 from app.web.engine import SimEngine
 
-# Publish a snapshot every 10 ms of wall time: the scene refreshes at 40 Hz and the plots'
-# history samples at 50 Hz (every snapshot >= 20 ms of sim time after the last sample), so
-# a faster rate only costs the sim thread (a snapshot copies ~30 arrays, measured ~25 µs:
-# every 4 ms that was ~6 µs per 1 ms tick, every 10 ms it is ~2.5 µs).
+# Publish a snapshot at most every 10 ms of wall time; with 20 ms batches (below) that is one
+# per batch, 50 Hz: the scene refreshes at 40 Hz and the plots' history samples at 50 Hz
+# (every snapshot >= 20 ms of sim time after the last sample), so a faster rate would only
+# cost the sim thread (a snapshot copies ~30 arrays, measured ~25 µs: ~1.3 µs per tick now).
 SNAPSHOT_PERIOD_S = 0.01
 
-# Step in batches of 10 ms of sim time (10 ticks), then sleep. Measured on the 2-core VM
-# (`guidesim bench-serve`, and /tmp-free: see README "Where a server tick goes"): the first
-# tick after any pause costs 150-260 µs against ~33 µs for the next ones (the model's and the
-# controller's data are out of cache), so one tick per 1 ms wake-up cost ~180 µs CPU a tick and
-# a 10-tick batch ~50 µs. A push reaches the sim at most 10 ms late; the page refreshes every
-# 25 ms, so nobody sees the batching.
+# Step in batches of 20 ms of sim time (20 ticks), then sleep. On the 2-core VM the first
+# ticks after any pause are slow (the first 150-700 µs, the next few 60-160 µs, then ~35 µs:
+# caches and the core's idle state), so a thread that woke for every 1 ms tick spent ~200 µs
+# of CPU a tick, and 20-tick batches about half that (README, "Where a server tick goes";
+# `guidesim bench-serve`). A push reaches the sim at most 20 ms late, within one 25 ms page
+# refresh; longer batches would make the mouse spring lag.
 STEP_PERIOD_S = 0.02
+
+
+def _where(exc: BaseException) -> str:
+    """``file:line`` of the innermost frame that raised (so a one-line report can be traced)."""
+    import traceback
+
+    frames = traceback.extract_tb(exc.__traceback__)
+    return f"at {frames[-1].filename}:{frames[-1].lineno}" if frames else "no traceback"
 
 
 def run_paced(stop: threading.Event, period_s: float, step, what: str) -> None:  # type: ignore[no-untyped-def]
     """Call ``step()`` every ``period_s`` [s] until ``stop`` is set (a publisher's loop).
 
-    An exception in a step is printed with ``what`` and the loop goes on (a GUI hiccup must
-    not stop the publisher); a late step is not made up for (the schedule restarts)."""
+    An exception in a step is printed with ``what`` and where it was raised, and the loop
+    goes on (a GUI hiccup must not stop the publisher); a late step is not made up for (the
+    schedule restarts)."""
     next_t = time.perf_counter()
     while not stop.is_set():
         try:
             step()
         except Exception as exc:
-            print(f"guidesim: {what}: {type(exc).__name__}: {exc}")
+            print(f"guidesim: {what}: {type(exc).__name__}: {exc} ({_where(exc)})")
         next_t += period_s
         delay = next_t - time.perf_counter()
         if delay > 0:
