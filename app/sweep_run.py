@@ -67,6 +67,7 @@ class Case:
     overrides: tuple[tuple[str, Any], ...] = ()
     seed: int = 0
     realism: str = "default"
+    admittance: str = "paper"  # registered admittance law (scenarios; a session keeps its own)
     duration_s: float | None = None  # run only the first duration_s [s] (None: all)
     closed_loop: bool = True  # sessions: replay the hand (anchors), not the recorded forces
     base_dir: str | None = None  # a scenario file's folder (its relative path references)
@@ -82,6 +83,8 @@ class Case:
             "realism": self.realism,
             "duration_s": self.duration_s,
             "closed_loop": self.closed_loop,
+            # only when not the paper's law, so the keys of existing sweep tables still match
+            **({"admittance": self.admittance} if self.admittance != "paper" else {}),
             **{f"set:{k}": v for k, v in self.overrides},
         }
 
@@ -187,6 +190,7 @@ def _run_scenario(case: Case) -> CaseResult:
         overrides=dict(case.overrides),
         seed=case.seed,
         realism=realism_profile(case.realism, case.seed),
+        admittance=case.admittance,
     )
     result = run_scenario(scenario, config)
     more = extras(result.rows, scenario.path, result.summary, result.sim.dt)
@@ -198,6 +202,8 @@ def _run_session(case: Case) -> CaseResult:
     from app.session import parse_session, replay
     from app.settings import apply_overrides
 
+    if case.admittance != "paper":
+        raise CaseError(f"admittance {case.admittance!r}: a session replays with its own law")
     session = parse_session(case.source, case.source_name)
     realism = session.realism
     if case.realism != "default" or case.seed != session.seed:

@@ -126,3 +126,15 @@ def test_interrupted_sweep_resumes_to_the_same_table(tmp_path: FsPath) -> None:
     rmse = {r["inner"] + r["set:realism.mass_error"]: r["rmse_path_mm"] for r in _comparable(table)}
     assert rmse["smc0.0"] != rmse["computed-torque0.0"]
     assert np.isfinite([float(v) for v in rmse.values()]).all()
+
+
+def test_a_case_carries_its_admittance_law_and_old_keys_stay() -> None:
+    from app.sweep_run import Case, execute
+
+    paper = Case("helix-fam", "helix-fam", duration_s=6.0)
+    other = Case("helix-fam", "helix-fam", duration_s=6.0, admittance="constant-damping")
+    assert "admittance" not in paper.inputs()  # sweep tables written before still resume
+    assert other.inputs()["admittance"] == "constant-damping" and other.key != paper.key
+    a, b = execute(paper), execute(other)
+    assert a.ok and b.ok
+    assert (a.summary["admittance"], b.summary["admittance"]) == ("paper", "constant-damping")

@@ -2,10 +2,9 @@
 
 Each worker runs the sweep machinery's run function, :func:`app.sweep_run.execute` (what
 ``guidesim run`` and every ``guidesim sweep`` row do: :func:`app.runner.make_config` then
-:func:`app.runner.run_scenario`), and sends back the summary, the report's extra measures
-(:mod:`app.report.measures`) and, only where a figure needs it, the logged rows. Only the
-fixed-mass admittance variant, which has no ``guidesim run`` switch, swaps the simulation
-class here. The pool is a forked ``ProcessPoolExecutor``, not Ray: Ray's start-up (several
+:func:`app.runner.run_scenario`, the admittance law included), and sends back the summary,
+the report's extra measures (:mod:`app.report.measures`) and, only where a figure needs it,
+the logged rows. The pool is a forked ``ProcessPoolExecutor``, not Ray: Ray's start-up (several
 seconds, see the README's sweep section) would add to ``report --quick`` with nothing to
 gain on one machine.
 """
@@ -39,48 +38,12 @@ class ExperimentResult:
 
 
 def run_experiment(exp: Experiment) -> ExperimentResult:
-    """One run, exactly as ``guidesim run`` would do it (plus the report's measures)."""
-    from app.errors import USER_ERRORS
-    from app.report.experiments import realism_profile
-    from app.report.measures import extras
-    from app.report.scenarios import load_source
-    from app.runner import make_config, run_scenario
-    from controllers import ControllerError
-
-    failures: tuple[type[BaseException], ...] = (
-        *USER_ERRORS,
-        ControllerError,
-        np.linalg.LinAlgError,
-    )  # PlantDivergedError among them
-    wall0 = time.perf_counter()
-    if exp.admittance == "paper":
-        return _run_case(exp, wall0)
-    scenario = load_source(exp.source)
-    try:
-        config = make_config(
-            scenario,
-            inner=exp.inner,
-            overrides=dict(exp.overrides),
-            seed=exp.seed,
-            realism=realism_profile(exp.realism, exp.seed),
-            admittance=exp.admittance,
-        )
-        result = run_scenario(scenario, config)
-    except failures as exc:
-        return ExperimentResult(
-            exp, None, error=f"{type(exc).__name__}: {exc}", wall_s=time.perf_counter() - wall0
-        )
-    summary = result.summary
-    more = extras(result.rows, scenario.path, summary, result.sim.dt)
-    rows = result.rows if exp.keep_rows else None
-    return ExperimentResult(exp, summary, more, rows, wall_s=time.perf_counter() - wall0)
-
-
-def _run_case(exp: Experiment, wall0: float) -> ExperimentResult:
-    """The experiment as a sweep row would run it (:func:`app.sweep_run.execute`)."""
+    """One run, exactly as a sweep row runs it (:func:`app.sweep_run.execute`: what
+    ``guidesim run`` does, plus the report's measures)."""
     from app.report.scenarios import source_name
     from app.sweep_run import Case, execute
 
+    wall0 = time.perf_counter()
     case = Case(
         exp.source,
         source_name(exp.source),
@@ -88,6 +51,7 @@ def _run_case(exp: Experiment, wall0: float) -> ExperimentResult:
         overrides=tuple(exp.overrides),
         seed=exp.seed,
         realism=exp.realism,
+        admittance=exp.admittance,
         keep_rows=exp.keep_rows,
     )
     res = execute(case)

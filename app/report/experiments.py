@@ -11,7 +11,6 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from app.realism import Realism
 from app.realism_profiles import profile
 from app.report.scenarios import scenario_source, source_name
 
@@ -37,7 +36,7 @@ class Experiment:
     seed: int = 0
     admittance: str = "paper"  # an admittance law (controllers.registry.ADMITTANCE_LAWS)
     keep_rows: bool = False
-    realism: str = "default"  # a realism profile name (see realism_profile)
+    realism: str = "default"  # a realism profile name (app/realism_profiles.py)
 
     @property
     def scenario_name(self) -> str:
@@ -86,11 +85,6 @@ def _text(value: Any) -> str:
     if isinstance(value, float | int):
         return f"{value:g}"
     return str(value)
-
-
-def realism_profile(name: str, seed: int) -> Realism:
-    """The realism of profile ``name`` (app/realism_profiles.py) with ``seed``."""
-    return profile(name, seed)
 
 
 def _with(exp: Experiment, **kw: Any) -> Experiment:
