@@ -17,7 +17,7 @@ from app.web import commands as cmd
 from app.web.gizmos import ClientGizmo
 from app.web.gui import PRESETS
 from app.web.robot_view import RobotView
-from app.web.scene import FORCE_SCALE_M_PER_N, PATH_SAMPLES, TNB_LENGTH_M, _arrow, wxyz_from_matrix
+from app.web.scene import PATH_SAMPLES, TNB_LENGTH_M, _arrow, move_markers
 from app.web.snapshot import Snapshot
 from paths import Path
 
@@ -94,16 +94,7 @@ class RobotScene:
                 self.set_path(*path)
             if len(snap.body_xpos):
                 self.robot.update(snap.body_xpos, snap.body_xmat)
-            self.rd.position = snap.r_d
-            self.tnb.position = snap.r_d
-            self.tnb.wxyz = wxyz_from_matrix(snap.R_tnb)
-            f_tan = snap.f_tnb[0] * snap.R_tnb[:, 0]
-            self.forces.points = np.stack(
-                [
-                    _arrow(snap.tcp, snap.f_ext * FORCE_SCALE_M_PER_N),
-                    _arrow(snap.tcp, f_tan * FORCE_SCALE_M_PER_N),
-                ]
-            ).astype(np.float32)
+            move_markers(self.rd, self.tnb, self.forces, snap)
             if self.gizmo is not None:
                 self.gizmo.update(snap)
 

@@ -20,7 +20,7 @@ import numpy as np
 import viser
 
 from app.web import commands as cmd
-from app.web.scene import wxyz_from_matrix
+from app.web.robot_view import wxyz_from_matrix
 from app.web.snapshot import Snapshot, hand_point
 
 GIZMO_SCALE = 0.15  # drawn size [m]

@@ -26,7 +26,8 @@ from mjviser.conversions import group_geoms_by_visual_compat, merge_geoms
 VISIBLE_GROUPS = (0, 1, 2)  # MuJoCo's default visible geom groups; 3 = collision shapes
 
 
-def _wxyz(R: np.ndarray) -> np.ndarray:
+def wxyz_from_matrix(R: np.ndarray) -> np.ndarray:
+    """Quaternion (w, x, y, z) of a rotation matrix (3, 3)."""
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, dtype=float).reshape(9))
     return q
@@ -66,7 +67,7 @@ class RobotView:
                     shadow_opacity=0.2,
                     plane_opacity=0.4,
                     position=data.geom_xpos[g],
-                    wxyz=_wxyz(data.geom_xmat[g].reshape(3, 3)),
+                    wxyz=wxyz_from_matrix(data.geom_xmat[g].reshape(3, 3)),
                 )
             elif b > 0:
                 geoms.setdefault(b, []).append(g)
@@ -75,7 +76,7 @@ class RobotView:
             paths[b] = f"{paths[p]}/{mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or b}"
             pos, R = self._relative(data.xpos, data.xmat.reshape(-1, 3, 3), b)
             self._frames[b] = scene.add_frame(
-                paths[b], show_axes=False, position=pos, wxyz=_wxyz(R)
+                paths[b], show_axes=False, position=pos, wxyz=wxyz_from_matrix(R)
             )
             for k, ids in enumerate(group_geoms_by_visual_compat(model, geoms.get(b, []))):
                 scene.add_mesh_trimesh(f"{paths[b]}/visual{k}", merge_geoms(model, ids))
@@ -94,4 +95,4 @@ class RobotView:
             frame = self._frames[b]
             if not self._turn_only[b]:
                 frame.position = pos
-            frame.wxyz = _wxyz(R)  # Viser sends nothing when it has not changed
+            frame.wxyz = wxyz_from_matrix(R)  # Viser sends nothing when it has not changed

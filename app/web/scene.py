@@ -4,11 +4,13 @@ poses and small arrays."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import mujoco
 import numpy as np
 import viser
 
-from app.web.robot_view import RobotView
+from app.web.robot_view import RobotView, wxyz_from_matrix
 from app.web.snapshot import History, Snapshot
 from paths import Path
 
@@ -23,11 +25,19 @@ _RGB_FORCE = (240, 200, 20)
 _RGB_FTAN = (230, 40, 200)
 
 
-def wxyz_from_matrix(R: np.ndarray) -> np.ndarray:
-    """Quaternion (w, x, y, z) of a rotation matrix (3, 3)."""
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, dtype=float).reshape(9))
-    return q
+def move_markers(rd: Any, tnb: Any, forces: Any, snap: Snapshot) -> None:
+    """Put r_d and the TNB frame at the snapshot's reference, and the force arrows (the
+    sensed push and its tangential part) at its TCP."""
+    rd.position = snap.r_d
+    tnb.position = snap.r_d
+    tnb.wxyz = wxyz_from_matrix(snap.R_tnb)
+    f_tan = snap.f_tnb[0] * snap.R_tnb[:, 0]
+    forces.points = np.stack(
+        [
+            _arrow(snap.tcp, snap.f_ext * FORCE_SCALE_M_PER_N),
+            _arrow(snap.tcp, f_tan * FORCE_SCALE_M_PER_N),
+        ]
+    ).astype(np.float32)
 
 
 def _arrow(start: np.ndarray, vec: np.ndarray) -> np.ndarray:
@@ -112,17 +122,7 @@ class SceneView:
         with server.atomic():
             if len(snap.body_xpos):
                 self.robot.update(snap.body_xpos, snap.body_xmat)
-            self.rd.position = snap.r_d
-            self.tnb.position = snap.r_d
-            self.tnb.wxyz = wxyz_from_matrix(snap.R_tnb)
-            t = snap.R_tnb[:, 0]
-            f_tan = snap.f_tnb[0] * t
-            self.forces.points = np.stack(
-                [
-                    _arrow(snap.tcp, snap.f_ext * FORCE_SCALE_M_PER_N),
-                    _arrow(snap.tcp, f_tan * FORCE_SCALE_M_PER_N),
-                ]
-            ).astype(np.float32)
+            move_markers(self.rd, self.tnb, self.forces, snap)
             if self._frame % 3 == 0:
                 pts = history.trail_points()
                 if len(pts):
