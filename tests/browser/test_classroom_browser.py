@@ -15,6 +15,7 @@ import pytest
 from app.classroom.app import ClassroomApp
 from tests.browser.conftest import free_port
 from tests.browser.test_serve_browser import project
+from tests.browser.test_serve_browser import wait_until as serve_wait_until
 
 pytestmark = pytest.mark.browser
 
@@ -22,12 +23,9 @@ STUDENT, TEACHER = "stud-brow-1", "teach-brow-1"
 
 
 def wait_until(pred: Callable[[], Any], timeout: float = 120.0, what: str = "") -> None:
-    t_end = time.monotonic() + timeout
-    while time.monotonic() < t_end:
-        if pred():
-            return
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what or pred}")
+    """The serve tests' wait, with a classroom's longer default (several software-rendered
+    pages share the two cores)."""
+    serve_wait_until(pred, timeout, what)
 
 
 @pytest.fixture(scope="module")
