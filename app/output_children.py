@@ -232,17 +232,19 @@ def _serve(stdin: BinaryIO, jobs: tuple[str, ...]) -> None:
     csv = None
     cols: dict[str, np.ndarray] = {}
     failed: Exception | None = None  # a figure that failed: the CSV is still completed
+
+    def open_csv() -> Any:
+        f = open(_partial(out_dir), "w")  # noqa: SIM115 (closed at csv-end, or below)
+        f.write(CSV_HEADER)
+        return f
+
     try:
         for msg in messages:
             if msg[0] == "csv":
-                if csv is None:
-                    csv = open(_partial(out_dir), "w")  # noqa: SIM115 (closed at csv-end)
-                    csv.write(CSV_HEADER)
+                csv = csv or open_csv()
                 csv.write(csv_lines(msg[1]))
             elif msg[0] == "csv-end":
-                if csv is None:  # no rows at all: the header alone, as csv_text gives
-                    csv = open(_partial(out_dir), "w")  # noqa: SIM115
-                    csv.write(CSV_HEADER)
+                csv = csv or open_csv()  # no rows at all: the header alone, as csv_text
                 csv.close()
                 os.replace(_partial(out_dir), out_dir / CSV_FILE)
                 csv = None
