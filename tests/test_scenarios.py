@@ -227,7 +227,7 @@ def test_helix_fam_with_pushes_off_the_tcp(at, helix_runs):
     """Every push 0.1 m from the TCP along the tool axis (−0.1: up the tool, on its body;
     +0.1: the issue's [0, 0, 0.1], beyond the tip): the full-wrench compensation keeps the
     path as accurate as with pushes at the TCP (issue 10: RMSE ≤ 0.05 mm, |FM − FAM| ≤
-    0.021 mm). Measured: 0.0244 / 0.0301 mm RMSE, 1.12× the TCP-push run at most."""
+    0.021 mm). Measured: 0.0253 / 0.0310 mm RMSE, 1.11× the TCP-push run at most."""
     sc = load_scenario("helix-fam")
     sc.pushes = [dataclasses.replace(p, at=at) for p in sc.pushes]
     run = run_scenario(sc, make_config(sc))
