@@ -52,6 +52,11 @@ FRICTION_RANGE = (0.5, 8.0)
 # Harmonic Drive CSF catalogue, sizes 14-20 (what fits a 5 kg arm's wrist): K1 of CSF-14 to
 # K3 of CSF-20 [N m/rad]
 WRIST_STIFFNESS_RANGE = (0.29e4, 2.3e4)
+# Wrist gears whose stiffness the fit leaves alone: joint 5's 6.0e3 N m/rad was chosen from the
+# scan `python -m app.hardware_effects --table2-stiffness 5 4700 6000 8000 11000` (worst Table 2
+# ratio 2.00, 1.73, 1.91, 2.12x). The ratio rule below would move it to ~3.6e3, where the y
+# error leaves the band (2.4x).
+HAND_SET_STIFFNESS_JOINTS = (5,)
 
 
 OVERRIDES: dict[str, str] = {}  # controller --set overrides of every run (main's --set)
@@ -130,7 +135,8 @@ def fit_friction(realism: Realism, iterations: int, log=print) -> Realism:  # ty
 
     A wrist joint (4-6) whose friction has reached a bound while its error is still off by
     more than 1.67× gets its gear stiffness changed instead (link-side error ~ 1/k), within the
-    catalogue range of the gears that fit a wrist of this size (WRIST_STIFFNESS_RANGE)."""
+    catalogue range of the gears that fit a wrist of this size (WRIST_STIFFNESS_RANGE), unless
+    its stiffness was set from a scan (HAND_SET_STIFFNESS_JOINTS)."""
     s = np.array(realism.friction_scale, dtype=float)
     k = np.array(realism.joint_stiffness_nm_rad, dtype=float)
     for it in range(iterations):
@@ -145,7 +151,7 @@ def fit_friction(realism: Realism, iterations: int, log=print) -> Realism:  # ty
         new_s = np.clip(s * ratio**-0.8, *FRICTION_RANGE)
         for j in range(3, 6):
             stuck = new_s[j] in FRICTION_RANGE and abs(np.log(ratio[j])) > np.log(1.67)
-            if stuck and k[j] > 0:
+            if stuck and k[j] > 0 and j + 1 not in HAND_SET_STIFFNESS_JOINTS:
                 k[j] = float(np.clip(k[j] * ratio[j], *WRIST_STIFFNESS_RANGE))
         s = new_s
     return replace(

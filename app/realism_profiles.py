@@ -91,9 +91,9 @@ HARDWARE = replace(
     backlash_rad=(3e-5,) * 6,
     torque_ripple=0.01,
     ripple_cycles_per_rev=600.0,
-    link_length_error_m=(0.00071, -0.001014, 0.00071, -0.00071, 0.001014, 0.000406),
-    joint_offset_error_rad=(0.00071, -0.001014, 0.00071, -0.00071, 0.001014, 0.0),
-    friction_scale=(4.86, 0.5, 3.29, 0.5, 8.0, 3.17),
+    link_length_error_m=(0.000946, -0.001352, 0.000946, -0.000946, 0.001352, 0.000541),
+    joint_offset_error_rad=(0.000946, -0.001352, 0.000946, -0.000946, 0.001352, 0.0),
+    friction_scale=(4.86, 0.5, 3.3, 0.5, 8.0, 3.17),
     tool_mass_error_kg=0.02,
     tool_com_error_m=(0.002, -0.002, 0.003),
 )

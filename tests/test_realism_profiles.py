@@ -263,8 +263,9 @@ def test_hardware_linear_lands_within_table_2(hardware_check: tuple[str, bool, b
 @pytest.mark.xfail(
     strict=True,
     reason="known gap: under hardware the helix-FAM pushes bend the gears (joints 3 and 5 "
-    "most), which the encoders do not see, so |FM - FAM| of the true path is 2.7x the paper's "
-    "(python -m app.hardware_effects; assets/ra605/README.md, hardware profile)",
+    "most), which the encoders do not see, so |FM - FAM| of the true path is 2.5x the paper's "
+    "(python -m app.hardware_effects; routes tried: python -m app.hardware_sensitivity; "
+    "assets/ra605/README.md, hardware profile)",
 )
 def test_hardware_helix_lands_within_table_3(hardware_check: tuple[str, bool, bool]) -> None:
     """|FM - FAM| and |FM - CVF| within 0.5x-2x (a check: the helix was not calibrated on)."""
