@@ -216,6 +216,7 @@ def markdown(
     md += _admittance(pick(res, plan.admittance), figs)
     md += _robustness(plan, res, figs)
     md += switches.threshold_section(plan, res)
+    md += switches.shake_section(plan, res)
     md += switches.law_section(plan, res)
     md += profiles.profile_section(plan, res)
     md += profiles.inner_hardware_section(plan, res, pick(res, plan.inner))

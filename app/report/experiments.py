@@ -123,6 +123,8 @@ class Plan:
     profile_runs: dict[tuple[str, str], Experiment] = field(default_factory=dict)
     # inner-loop name -> the inner-comparison run under "hardware" (full report only)
     inner_hardware: dict[str, Experiment] = field(default_factory=dict)
+    # (case, label) -> helix run under "hardware" on the tool's shaking (app/report/switches.py)
+    shakes: dict[tuple[str, str], Experiment] = field(default_factory=dict)
 
     def unique(self) -> list[Experiment]:
         """All distinct experiments, most expensive first."""
@@ -138,6 +140,7 @@ class Plan:
             self.laws.values(),
             self.profile_runs.values(),
             self.inner_hardware.values(),
+            self.shakes.values(),
         ]
         for group in groups:
             for exp in group:
@@ -204,7 +207,7 @@ def make_plan(
         for i in ROBUST_INNERS
         for n in noise_levels
     }
-    from app.report.switches import law_runs, threshold_runs
+    from app.report.switches import law_runs, shake_runs, threshold_runs
 
     thresholds, threshold_levels = threshold_runs(src, quick, seed, profiles)
     laws = law_runs(src, seed, profiles)
@@ -217,6 +220,7 @@ def make_plan(
         profile_runs=profile_runs(src, seed),
         inner_hardware=inner_hardware,
         thresholds=thresholds,
+        shakes=shake_runs(src, seed, profiles),
         laws=laws,
         profiles=profiles,
         threshold_levels=threshold_levels,

@@ -73,6 +73,7 @@ def extras(rows: np.ndarray, path: Path, summary: dict[str, Any], dt: float) -> 
         "human_push_time_s": float(np.count_nonzero(pushing) * dt),
         "effort_window_s": float(t[window][-1]) if window.any() else 0.0,
         "false_human_mode_share": false_human_mode_share(rows),
+        "idle_force_rms_n": idle_force_rms(rows),
     }
 
 
@@ -100,10 +101,23 @@ def speed_rise_time(rows: np.ndarray, t_start: float, horizon_s: float = 2.0) ->
 def false_human_mode_share(rows: np.ndarray) -> float:
     """Share of the ticks with nobody pushing (after the tare) in which the mode select
     (14) still saw a human (‖f_ext‖ ≥ f_th): sensor noise mistaken for a push [-]."""
-    h = np.linalg.norm(rows[:, INDEX["hx"] : INDEX["hz"] + 1], axis=1)
     mode = rows[:, INDEX["mode"]]
-    idle = (h == 0.0) & (rows[:, INDEX["t"]] > 0.5)
+    idle = _idle(rows)
     return float(np.mean(mode[idle] == 1)) if idle.any() else 0.0
+
+
+def _idle(rows: np.ndarray) -> np.ndarray:
+    """(N,) the ticks after the tare in which nobody pushes (no scripted or mouse force)."""
+    h = np.linalg.norm(rows[:, INDEX["hx"] : INDEX["hz"] + 1], axis=1)
+    return (h == 0.0) & (rows[:, INDEX["t"]] > 0.5)
+
+
+def idle_force_rms(rows: np.ndarray) -> float:
+    """rms of the conditioned ‖f_ext‖ over the ticks nobody pushes [N]: what the sensor
+    chain makes of noise, bias and the tool's own shaking."""
+    idle = _idle(rows)
+    f = rows[idle, INDEX["fx"] : INDEX["fz"] + 1]
+    return float(np.sqrt(np.mean(np.sum(f * f, axis=1)))) if idle.any() else 0.0
 
 
 def distances_mm(rows: np.ndarray, path: Path) -> np.ndarray:

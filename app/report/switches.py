@@ -5,6 +5,9 @@
   it reach the goal, and how many idle ticks does the mode select (14) take for a push?
 - **The paper's law and the extension**: the linear test and the three helix cases with
   ``smc.push_feedforward`` off (eq. (4) as written) and on (the default).
+- **The tool shaken by its drives** (under ``hardware``): helix FM and CVF with the torque
+  ripple off and with a slower force filter, against the profile as it is: the sensor also
+  feels the tool's vibration, which the tare (taken at rest) cannot see.
 
 Every run is an ordinary ``guidesim run`` (the report's run table gives the command); the
 realism profiles are a parameter (:data:`app.report.experiments.SWITCH_PROFILES`).
@@ -14,7 +17,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from app.realism import Realism
+from app.realism_profiles import profile as realism_profile
 from app.report import tables
 from app.report.execute import ExperimentResult
 from app.report.experiments import Experiment
@@ -24,21 +27,28 @@ THRESHOLD_LEVELS_QUICK = (0.1, 2.0)
 LAW_CASES = {"linear": "linear", "FM": "helix-fm", "FAM": "helix-fam", "CVF": "helix-cvf"}
 OPTION = "conditioning.noise_aware_threshold"
 FEEDFORWARD = "smc.push_feedforward"
+# label -> overrides of the shake runs (helix FM and CVF under hardware)
+SHAKE_CASES: dict[str, tuple[tuple[str, Any], ...]] = {
+    "the profile as it is": (),
+    "torque ripple off": (("realism.torque_ripple", 0.0),),
+    "force low-pass at 10 Hz": (("conditioning.cutoff_hz", 10.0),),
+}
+SHAKE_SCENARIOS = {"FM": "helix-fm", "CVF": "helix-cvf"}
 
 
 def threshold_runs(
     src: dict[str, str], quick: bool, seed: int, profiles: tuple[str, ...]
 ) -> tuple[dict[tuple[str, bool, float], Experiment], tuple[float, ...]]:
-    """(profile, option, noise) -> helix FM run; the defaults (option off, default noise)
-    are left out of the overrides so that run is shared with the helix section's."""
+    """(profile, option, noise) -> helix FM run; the profile's own values (option off, the
+    profile's noise) are left out of the overrides so that run is shared with the helix and
+    profile sections'."""
     levels = THRESHOLD_LEVELS_QUICK if quick else THRESHOLD_LEVELS_FULL
-    default_noise = Realism().ft_noise_n
     runs = {}
     for profile in profiles:
         for option in (False, True):
             for noise in levels:
                 over: list[tuple[str, Any]] = []
-                if noise != default_noise or profile != "default":
+                if noise != realism_profile(profile).ft_noise_n:
                     over.append(("realism.ft_noise_n", float(noise)))
                 if option:
                     over.append((OPTION, True))
@@ -46,6 +56,65 @@ def threshold_runs(
                     source=src["helix-fm"], seed=seed, overrides=tuple(over), realism=profile
                 )
     return runs, levels
+
+
+def shake_runs(
+    src: dict[str, str], seed: int, profiles: tuple[str, ...]
+) -> dict[tuple[str, str], Experiment]:
+    """(case, label) -> helix run under ``hardware`` (none if the plan has no hardware)."""
+    if "hardware" not in profiles:
+        return {}
+    return {
+        (case, label): Experiment(
+            source=src[name], seed=seed, overrides=over, realism="hardware", keep_rows=False
+        )
+        for case, name in SHAKE_SCENARIOS.items()
+        for label, over in SHAKE_CASES.items()
+    }
+
+
+def shake_section(plan: Any, res: dict[str, ExperimentResult]) -> list[str]:
+    """Section 8's part on the tool's own shaking under ``hardware`` (empty without it)."""
+    if not plan.shakes:
+        return []
+    md = [
+        "",
+        "Under `hardware` the threshold is crossed with no noise to speak of: the drives' "
+        "torque ripple (`realism.torque_ripple`) shakes the tool, the sensor feels the tool's "
+        "inertia, and the conditioner removes only the load of the *commanded* acceleration. "
+        "The tare is taken at rest, so the noise-aware threshold cannot see it either. The "
+        "same runs with the ripple off, and with the force low-pass at 10 Hz instead of 25 "
+        "(`conditioning.cutoff_hz`, a setting, not an extension):",
+        "",
+    ]
+    header = [
+        "case",
+        "change",
+        "rms ‖f_ext‖ while nobody pushes [N]",
+        "idle ticks seen as a push",
+        "s = 1 at [s]",
+        "final s",
+        "path RMSE [mm]",
+        "status",
+    ]
+    rows = []
+    for (case, label), exp in plan.shakes.items():
+        r = res[exp.key]
+        s = r.summary
+        rms = r.extras.get("idle_force_rms_n")
+        rows.append(
+            [
+                case,
+                label,
+                tables.num(rms) if rms is not None else "-",
+                _idle_human_ticks(r),
+                tables.num(s["reached_goal_s"]) if s else "-",
+                tables.num(s["final_s"]) if s else "-",
+                tables.num(s["rmse_path_mm"]) if s else "-",
+                tables.status(r),
+            ]
+        )
+    return [*md, tables.table(header, rows)]
 
 
 def law_runs(
