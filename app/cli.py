@@ -339,4 +339,4 @@ def _main(args: argparse.Namespace) -> int:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())  # the exit code is the command's (python -m app.cli soak: 1 on a failure)

@@ -35,10 +35,14 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from app.classroom.cli import cmd_classroom, shared_gate
     from app.classroom.gate import gated_server
     from app.plugin_args import resolve_one
+    from app.runner import make_config
     from app.scenario import load_scenario
+    from app.settings import SettingError, parse_set_args
     from app.web.server import WebApp
 
     if args.classroom:
+        if args.set:
+            raise SettingError("--set: not available with --classroom")
         return cmd_classroom(args)
     inner = resolve_one(args.inner, "inner", "smc")  # a bad plug-in: one line, exit 2
     admittance = resolve_one(getattr(args, "admittance", None), "admittance", "paper")
@@ -48,6 +52,10 @@ def cmd_serve(args: argparse.Namespace) -> int:
         from app.web.designer import start_path
 
         scenario = start_path(scenario, args.path, args.data_dir)
+    overrides = parse_set_args(args.set or [])
+    # a bad key or value: one line, exit 2, before anything starts
+    make_config(scenario, inner=inner, admittance=admittance, overrides=overrides,
+                profile_name=args.realism)  # fmt: skip
     gate = shared_gate(args)  # a non-loopback host: the page and websocket need a code
     import signal
     import threading
@@ -69,6 +77,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
             data_dir=args.data_dir,
             realism=args.realism,
             hand_at=_hand_at(args.hand_at),
+            overrides=overrides,
         ).start()
     url = app.url if gate is None else f"{app.url}/?code={gate.codes.by_role['user']}"
     print(f"guidesim: serving {scenario.name} at {url}  (Ctrl-C to stop)", flush=True)
@@ -145,6 +154,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
     add_part_options(s, inner_default="smc")
     add_realism_argument(s)
+    s.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="start with this setting, e.g. conditioning.cutoff_hz=10 (repeatable; after the "
+        "profile and the scenario's own, and again whenever a scenario is loaded)",
+    )
     s.add_argument(
         "--data-dir",
         default=None,

@@ -53,9 +53,13 @@ class SimEngine:
         admittance: str = "paper",
         hand_at: tuple[float, float, float] = HAND_AT_TCP,
         realism: str | None = None,
+        overrides: dict[str, Any] | None = None,
     ) -> None:
-        """``realism``: a profile name (app/realism_profiles.py); None = the scenario's."""
+        """``realism``: a profile name (app/realism_profiles.py); None = the scenario's.
+        ``overrides``: ``--set`` values of the command line; they apply after the profile and
+        the scenario's own, and again whenever a scenario is loaded."""
         self.seed = seed
+        self.overrides = dict(overrides or {})
         self.admittance = admittance
         self.hand_at = hand_at  # where the mouse's spring acts: tool frame, rel. TCP [m]
         self.realism_profile = realism
@@ -85,6 +89,7 @@ class SimEngine:
                 seed=self.seed,
                 admittance=self.admittance,
                 profile_name=self.realism_profile,
+                overrides=self.overrides,
             ),
             hand_at=self.hand_at,
         )

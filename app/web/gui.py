@@ -95,7 +95,9 @@ class Panel:
                 initial_value=engine.realism.profile,
                 hint="ideal: no noise or mismatch; default: what guidesim always ran; hardware: "
                 "latency, elastic joints, friction, calibration errors of a real RA605. "
-                "Changing it restarts the simulation with every realism value of that profile.",
+                "Changing it restarts the simulation with every realism value of that profile. "
+                "Under hardware the tool shakes and the sensor reads it as a light push, so the "
+                "robot runs slower on its own (serve --set conditioning.cutoff_hz=10 stops it).",
             )
             self._bind("realism.profile", profile)
             self._widgets(named["Realism"])

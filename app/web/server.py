@@ -11,6 +11,7 @@ from __future__ import annotations
 import queue
 import threading
 from pathlib import Path as FsPath
+from typing import Any
 
 import viser
 
@@ -48,6 +49,7 @@ class WebApp:
         data_dir: str | None = None,
         hand_at: tuple[float, float, float] = HAND_AT_TCP,
         realism: str | None = None,
+        overrides: dict[str, Any] | None = None,
     ) -> None:
         self.engine = SimEngine(
             scenario,
@@ -56,6 +58,7 @@ class WebApp:
             admittance=admittance,
             hand_at=hand_at,
             realism=realism,
+            overrides=overrides,
         )
         self.sim_thread = SimThread(self.engine)
         self.server = viser.ViserServer(host=host, port=port, verbose=False)
