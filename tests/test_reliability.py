@@ -108,6 +108,8 @@ def test_sigterm_stops_cleanly_port_freed_recording_saved(tmp_path: Path) -> Non
             proc.kill()
     assert proc.returncode == 0, out
     assert "Traceback" not in out, out
+    # every thread it started was joined: the normal teardown, not the os._exit fallback
+    assert "still running" not in out, out
     saved = list((tmp_path / "sessions").glob("*.json"))
     assert len(saved) == 1, out
     from app.session import load_session
@@ -141,6 +143,7 @@ def test_sigint_exit_code_zero(tmp_path: Path) -> None:
     os.kill(proc.pid, signal.SIGINT)
     out, _ = proc.communicate(timeout=20)
     assert proc.returncode == 0 and "Traceback" not in out, out
+    assert "still running" not in out, out  # all threads joined (no os._exit fallback)
     assert _port_free(port)
 
 

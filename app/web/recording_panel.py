@@ -258,6 +258,7 @@ class RecordingPanel:
         self._lock = threading.Lock()
         self._scrub_t: float | None = None
         self._scrub_cond = threading.Condition()
+        self._scrub_closed = False
         gui = server.gui
         with gui.add_folder("Recording", expand_by_default=False):
             self.controls = RecordingControls(gui)
@@ -489,11 +490,20 @@ class RecordingPanel:
             self._scrub_t = float(self.scrub.value)
             self._scrub_cond.notify()
 
+    def close(self, timeout: float = 2.0) -> None:
+        """End the scrub thread (the server is stopping) and wait for it."""
+        with self._scrub_cond:
+            self._scrub_closed = True
+            self._scrub_cond.notify()
+        self._scrubber.join(timeout)
+
     def _scrub_loop(self) -> None:
         while True:
             with self._scrub_cond:
-                while self._scrub_t is None:
+                while self._scrub_t is None and not self._scrub_closed:
                     self._scrub_cond.wait()
+                if self._scrub_closed:
+                    return
                 t, self._scrub_t = self._scrub_t, None
             try:
                 self.show(t)

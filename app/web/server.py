@@ -148,6 +148,9 @@ class WebApp:
             self.saved_on_stop = self.engine.shutdown(rec.sessions_dir if rec else None)
         self._publisher.join(2.0)
         self.designer.stop()
+        rec = getattr(self, "recording_panel", None)
+        if rec is not None:
+            rec.close()
         self.server.stop()
 
     @property
