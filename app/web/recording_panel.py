@@ -502,9 +502,10 @@ class RecordingPanel:
             with self._scrub_cond:
                 while self._scrub_t is None and not self._scrub_closed:
                     self._scrub_cond.wait()
-                if self._scrub_closed:
+                t = self._scrub_t
+                if self._scrub_closed or t is None:  # t is None only once closed
                     return
-                t, self._scrub_t = self._scrub_t, None
+                self._scrub_t = None
             try:
                 self.show(t)
             except (UserError, ValueError) as exc:
