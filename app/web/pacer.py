@@ -28,6 +28,10 @@ SNAPSHOT_PERIOD_S = 0.01
 # `guidesim bench-serve`). A push reaches the sim at most 20 ms late, within one 25 ms page
 # refresh; longer batches would make the mouse spring lag.
 STEP_PERIOD_S = 0.02
+# Commands that wake the sleeping sim thread at once instead of waiting for the next batch: a
+# hand let go (mouse up, or the page gone) must stop pushing within a page refresh even when
+# the disconnect is noticed late in a batch.
+URGENT: tuple[type, ...] = (cmd.HandRelease,)
 
 
 def _where(exc: BaseException) -> str:
@@ -67,6 +71,7 @@ class SimThread:
         self.max_catchup = int(max_catchup)
         self.dropped_s = 0.0  # sim time skipped since start [s]
         self._stop = threading.Event()
+        self._wake = threading.Event()  # set by an URGENT command: end the sleep now
         self._thread = threading.Thread(target=self._run, name="guidesim-sim", daemon=True)
         self._window: deque[tuple[float, int, float]] = deque()  # (wall, ticks, busy_s)
         self._busy_s = 0.0
@@ -78,6 +83,8 @@ class SimThread:
 
     def put(self, command: cmd.Command) -> None:
         self.commands.put(command)
+        if isinstance(command, URGENT):
+            self._wake.set()
 
     def start(self) -> None:
         self._thread.start()
@@ -141,7 +148,7 @@ class SimThread:
             if eng.playing:
                 next_due = wall_ref + done * eng.dt / speed + STEP_PERIOD_S
                 delay = next_due - clock()
-                if delay > 0:
-                    time.sleep(delay)
+                if delay > 0 and self._wake.wait(delay):
+                    self._wake.clear()  # its command is queued: drained at the loop's top
             else:
                 time.sleep(0.005)
