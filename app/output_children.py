@@ -56,6 +56,11 @@ CSV_FILE = "trajectory.csv"
 GROUPS: tuple[tuple[str, ...], ...] = (("csv", "path3d", "error"), ("timeseries",))
 
 
+def _figures(jobs: tuple[str, ...]) -> tuple[str, ...]:
+    """The figure stems among a child's jobs (all but "csv")."""
+    return tuple(j for j in jobs if j != "csv")
+
+
 class OutputError(UserError):
     """An output process failed; the message is its one-line reason."""
 
@@ -140,7 +145,7 @@ class OutputChildren:
 
         self._out_dir.mkdir(parents=True, exist_ok=True)
         for p in self._procs:  # each child gets the columns of its own figures
-            figures = tuple(j for j in p.jobs if j != "csv")
+            figures = _figures(p.jobs)
             if figures:
                 p.send(("series", plot_columns(rows, figures), self._ref))
 
@@ -226,8 +231,7 @@ def _serve(stdin: BinaryIO, jobs: tuple[str, ...]) -> None:
         return  # the parent ended before a run began
     kind, title, out = first
     assert kind == "setup"
-    figures = tuple(j for j in jobs if j != "csv")
-    figs = RunFigures(title, figures)
+    figs = RunFigures(title, _figures(jobs))
     out_dir = FsPath(out)
     csv = None
     cols: dict[str, np.ndarray] = {}

@@ -24,25 +24,6 @@ import numpy as np
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-#: trajectory columns (app.columns.COLUMNS names) the figures show
-PLOT_COLUMNS: tuple[str, ...] = (
-    "t",
-    "s",
-    "x",
-    "y",
-    "z",
-    "xd",
-    "yd",
-    "zd",
-    "fx",
-    "fy",
-    "fz",
-    "ft",
-    "fn",
-    "fb",
-    "v",
-    "c",
-)
 FIGURE_FILES = ("path3d.png", "timeseries.png", "error.png")
 FIGURE_STEMS = tuple(name.removesuffix(".png") for name in FIGURE_FILES)
 REF_SAMPLES = 400  # points of the reference curve r_p(s) drawn in path3d.png
@@ -56,16 +37,23 @@ FIGURE_COLUMNS: dict[str, tuple[str, ...]] = {
 }
 
 
+def _shown(figures: tuple[str, ...]) -> tuple[str, ...]:
+    """The trajectory columns the named figures show, in the trajectory's column order."""
+    from app.columns import COLUMNS
+
+    return tuple(c for c in COLUMNS if any(c in FIGURE_COLUMNS[f] for f in figures))
+
+
+#: trajectory columns (app.columns.COLUMNS names) the figures show
+PLOT_COLUMNS: tuple[str, ...] = _shown(FIGURE_STEMS)
+
+
 def plot_columns(rows: np.ndarray, figures: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
     """The :data:`PLOT_COLUMNS` of trajectory rows (N, len(COLUMNS)), (N,) each; only those
     the named ``figures`` show if given."""
     from app.columns import INDEX
 
-    names = (
-        PLOT_COLUMNS
-        if figures is None
-        else [c for c in PLOT_COLUMNS if any(c in FIGURE_COLUMNS[f] for f in figures)]
-    )
+    names = PLOT_COLUMNS if figures is None else _shown(figures)
     return {name: np.ascontiguousarray(rows[:, INDEX[name]]) for name in names}
 
 
