@@ -24,6 +24,7 @@ import argparse
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
+from typing import Any
 
 from app.calibrate_hardware import PAPER_FM_CVF_MM, PAPER_FM_FAM_MM
 from app.realism_profiles import HARDWARE
@@ -67,10 +68,15 @@ CASES: dict[str, dict[str, str]] = {
 HELIX = ("helix-fm", "helix-fam", "helix-cvf")
 
 
+def hardware_summary(name: str, overrides: dict[str, str]) -> dict[str, Any]:
+    """summary.json of scenario ``name`` under ``hardware`` with ``--set`` ``overrides``."""
+    sc = load_scenario(name)
+    return run_scenario(sc, make_config(sc, profile_name="hardware", overrides=overrides)).summary
+
+
 def run_case(label: str, name: str) -> tuple[float, float, float]:
     """(true path RMSE [mm], path RMSE from the encoders [mm], final s) of one run."""
-    sc = load_scenario(name)
-    s = run_scenario(sc, make_config(sc, profile_name="hardware", overrides=CASES[label])).summary
+    s = hardware_summary(name, CASES[label])
     return s["rmse_path_mm"], s["measured"]["rmse_path_mm"], s["final_s"]
 
 

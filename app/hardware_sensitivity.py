@@ -32,8 +32,9 @@ from app.calibrate_hardware import (
     PAPER_FM_FAM_MM,
     PAPER_JOINT_MRAD,
 )
+from app.hardware_effects import hardware_summary
 from app.realism_profiles import HARDWARE
-from app.runner import make_config, run_scenario
+from app.runner import make_config
 from app.scenario import load_scenario
 
 SCENARIOS = ("linear", "helix-fm", "helix-fam", "helix-cvf")
@@ -57,12 +58,6 @@ def overrides_for(keys: str, value: str) -> dict[str, str]:
         vec[joint - 1] = float(value)
         out[f"realism.{name}"] = ",".join(f"{x:g}" for x in vec)
     return out
-
-
-def run_one(name: str, overrides: dict[str, str]) -> dict[str, Any]:
-    """summary.json of ``name`` under ``hardware`` with ``overrides``."""
-    sc = load_scenario(name)
-    return run_scenario(sc, make_config(sc, profile_name="hardware", overrides=overrides)).summary
 
 
 def table2_ratios(summary: dict[str, Any]) -> np.ndarray:
@@ -121,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
         p.error(str(exc))
     jobs = [(v, n) for v in args.values for n in SCENARIOS]
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        out = list(pool.map(run_one, [n for _, n in jobs], [sets[v] for v, _ in jobs]))
+        out = list(pool.map(hardware_summary, [n for _, n in jobs], [sets[v] for v, _ in jobs]))
     res: dict[str, dict[str, dict[str, Any]]] = {}
     for (v, n), s in zip(jobs, out, strict=True):
         res.setdefault(v, {})[n] = s
