@@ -35,7 +35,6 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from app.classroom.cli import cmd_classroom, shared_gate
     from app.classroom.gate import gated_server
     from app.plugin_args import resolve_one
-    from app.runner import make_config
     from app.scenario import load_scenario
     from app.settings import SettingError, parse_set_args
     from app.web.server import WebApp
@@ -52,10 +51,9 @@ def cmd_serve(args: argparse.Namespace) -> int:
         from app.web.designer import start_path
 
         scenario = start_path(scenario, args.path, args.data_dir)
+    # a bad key or value: SimEngine's make_config refuses it (one line, exit 2) before the
+    # Viser server is built
     overrides = parse_set_args(args.set or [])
-    # a bad key or value: one line, exit 2, before anything starts
-    make_config(scenario, inner=inner, admittance=admittance, overrides=overrides,
-                profile_name=args.realism)  # fmt: skip
     gate = shared_gate(args)  # a non-loopback host: the page and websocket need a code
     import signal
     import threading
