@@ -28,12 +28,16 @@ pytestmark = pytest.mark.browser
 
 
 def projected(web_app, page) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
-    """Pixels of the path samples and of the tool in the browser's reported camera."""
+    """Pixels of the path samples, and of the tool (TCP and the top of the tool body, which
+    the framing keeps in view too), in the browser's reported camera."""
+    from app.web.view import TOOL_TOP_M
+
     client = the_client(web_app)
     w, h = page.viewport_size["width"], page.viewport_size["height"]
     pts = path_points(web_app.engine.scenario.path)
     uv = np.array([project(client, p, w, h) for p in pts])
-    return uv, project(client, web_app.snapshot.tcp, w, h)
+    tcp = np.asarray(web_app.snapshot.tcp, dtype=float)
+    return uv, np.array([project(client, p, w, h) for p in (tcp, tcp + TOOL_TOP_M)])
 
 
 def panel_left(page) -> float:  # type: ignore[no-untyped-def]
@@ -48,7 +52,7 @@ def check_framed(web_app, page, label: str, min_height: float = 0.25) -> float: 
     w, h = page.viewport_size["width"], page.viewport_size["height"]
     uv, tool = projected(web_app, page)
     right = panel_left(page)
-    every = np.vstack([uv, tool[None]])
+    every = np.vstack([uv, tool])
     assert every[:, 0].min() >= 0 and every[:, 0].max() <= right, f"{label}: x {every[:, 0]}"
     assert every[:, 1].min() >= 0 and every[:, 1].max() <= h, f"{label}: y {every[:, 1]}"
     frac = float(np.ptp(every[:, 1])) / h
