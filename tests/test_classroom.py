@@ -364,3 +364,22 @@ def test_each_student_records_and_downloads_only_their_own(app: ClassroomApp) ->
             await c.close()
 
     run(main())
+
+
+def test_shadows_are_each_pages_own(app: ClassroomApp) -> None:
+    """A page's View > Shadows box switches the default lights' shadows on that page only:
+    the page that unticks it is sent lights without shadows; the other page is sent nothing."""
+
+    async def main() -> None:
+        i, j = await student(app, "Ivy"), await student(app, "Jon")
+        assert await wait_for(lambda: bool(i.shadows) and bool(j.shadows), 10.0) is not None
+        assert i.shadows[-1] is True and j.shadows[-1] is True  # as the class started
+        n_j = len(j.shadows)
+        await i.set_value("Shadows", False)
+        assert await wait_for(lambda: i.shadows[-1] is False, 5.0) is not None
+        await asyncio.sleep(0.5)  # a dozen publisher frames
+        assert len(j.shadows) == n_j, "the other page was sent lights too"
+        for c in (i, j):
+            await c.close()
+
+    run(main())

@@ -74,3 +74,44 @@ def test_hud_shows_the_numbers() -> None:
     assert "42 mm/s</span> of 650" in text
     assert "0.012 mm" in text and "RMSE 0.046 mm" in text
     assert "push &lt;it&gt; back" in text
+
+
+def test_no_shadows_flag_and_the_shared_box(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """``guidesim serve --no-shadows`` starts pages without shadows; on the shared robot the
+    View folder's box is everyone's: one page ticks it and every page is sent shadows."""
+    import asyncio
+    import contextlib
+
+    from app.cli import build_parser
+    from app.scenario import load_scenario
+    from app.web.bench_serve import _free_port
+    from app.web.faults import LightClient, wait_for
+    from app.web.server import WebApp
+
+    assert build_parser().parse_args(["serve", "--no-shadows"]).no_shadows is True
+    assert build_parser().parse_args(["serve"]).no_shadows is False
+    with contextlib.redirect_stdout(None):
+        app = WebApp(
+            load_scenario("helix-cvf"),
+            port=_free_port(),
+            env_map=False,
+            shadows=False,
+            data_dir=str(tmp_path / "paths"),
+        ).start()
+
+    async def main() -> None:
+        url = f"ws://127.0.0.1:{app.port}"
+        a, b = LightClient(url), LightClient(url)
+        await a.connect()
+        await b.connect()
+        assert a.shadows[-1] is False and b.shadows[-1] is False
+        await a.set_value("Shadows", True)
+        both = lambda: a.shadows[-1] is True and b.shadows[-1] is True  # noqa: E731
+        assert await wait_for(both, 5.0) is not None
+        for c in (a, b):
+            await c.close()
+
+    try:
+        asyncio.run(main())
+    finally:
+        app.stop()

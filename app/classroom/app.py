@@ -68,6 +68,7 @@ class ClassroomApp:
         refresh_hz: float = 25.0,
         scenario: str = "helix-cvf",
         data_dir: str | None = None,
+        shadows: bool = True,
     ) -> None:
         from app.library import MAX_UPLOAD_BYTES, PathLibrary, default_data_dir
         from app.plant import Plant
@@ -76,6 +77,7 @@ class ClassroomApp:
         self.refusals: list[str] = []  # refused actions (also printed to stderr)
         self.gate = Gate(Codes({"student": student_code, "teacher": teacher_code}), self._log)
         self.scenario = scenario
+        self.shadows = bool(shadows)  # how each page starts (its View folder switches them)
         self.refresh_hz = float(refresh_hz)
         self.locked = False
         self.shown: str | None = None  # the session every page shows, or None
@@ -150,7 +152,7 @@ class ClassroomApp:
             self.pages[client.client_id] = page
         if role == "teacher":
             page.scene = RobotScene(client, self.model, None)
-            page.panel = TeacherPanel(client, self)
+            page.panel = TeacherPanel(client, self, self.shadows)
             self.teacher_uuids.update(h._impl.uuid for h in page.panel.handles)
         else:
             self._watch_for_teacher_controls(client)
@@ -218,6 +220,7 @@ class ClassroomApp:
             page.client,
             lambda c: self.student_put(sid, c),
             student.name if student is not None else "session",
+            self.shadows,
         )
         page.panel.set_locked(self.locked)
         st = self.hub.sessions.get(sid)
@@ -369,6 +372,8 @@ class ClassroomApp:
             if page.scene is None or st is None or st.snap is None:
                 continue
             try:
+                if page.panel is not None:
+                    page.panel.shadows.apply()
                 if page.role == "student":
                     page.scene.set_pushable(sid == page.sid, st.snap.tcp)
                 path = st.settings.get("path")

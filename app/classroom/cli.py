@@ -74,6 +74,7 @@ def cmd_classroom(args: argparse.Namespace) -> int:
         grace_s=args.grace,
         workers=args.workers,
         data_dir=args.data_dir,
+        shadows=not getattr(args, "no_shadows", False),
     ).start()
     urls = app.urls()
     print(

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 import viser
 
 from app.web.gui import PRESETS
+from app.web.view import ShadowSwitch
 
 if TYPE_CHECKING:
     from app.classroom.app import ClassroomApp
@@ -37,7 +38,7 @@ def class_table(rows: list[tuple[str, Any, bool, str]]) -> str:
 
 
 class TeacherPanel:
-    def __init__(self, client: viser.ClientHandle, app: ClassroomApp) -> None:
+    def __init__(self, client: viser.ClientHandle, app: ClassroomApp, shadows: bool = True) -> None:
         gui = client.gui
         self.client = client
         self.app = app
@@ -73,6 +74,8 @@ class TeacherPanel:
                                 ("Download their CSV", "csv")):  # fmt: skip
                 self._button(label, lambda e, what=what: self._fetch(e, what))
             self.rec_message = gui.add_markdown("")
+        with gui.add_folder("View"):  # this page's own: no teacher-only check
+            self.shadows = ShadowSwitch(gui, client.scene, shadows)
         self.message = gui.add_markdown("")
         self._names: tuple[str, ...] = (OWN,)
 

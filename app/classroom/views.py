@@ -19,6 +19,7 @@ from app.web.gui import PRESETS
 from app.web.robot_view import RobotView
 from app.web.scene import PATH_SAMPLES, TNB_LENGTH_M, _arrow, move_markers
 from app.web.snapshot import Snapshot
+from app.web.view import ShadowSwitch
 from paths import Path
 
 CAMERA_POSITION = (1.05, -0.55, 0.75)  # as app.web.server [m]
@@ -113,7 +114,11 @@ class StudentPanel:
     """A student's controls; every click goes through ``put`` (checked by the server)."""
 
     def __init__(
-        self, client: viser.ClientHandle, put: Callable[[Any], None], name: str = "session"
+        self,
+        client: viser.ClientHandle,
+        put: Callable[[Any], None],
+        name: str = "session",
+        shadows: bool = True,
     ) -> None:
         from app.classroom.recording import StudentRecording
 
@@ -145,6 +150,8 @@ class StudentPanel:
 
                 h.on_update(changed)
         self.recording = StudentRecording(gui, put, name)
+        with gui.add_folder("View"):
+            self.shadows = ShadowSwitch(gui, client.scene, shadows)
         self._locked: bool | None = None
 
     def say_recording(self, text: str) -> None:

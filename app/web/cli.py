@@ -76,6 +76,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
             realism=args.realism,
             hand_at=_hand_at(args.hand_at),
             overrides=overrides,
+            shadows=not args.no_shadows,
         ).start()
     url = app.url if gate is None else f"{app.url}/?code={gate.codes.by_role['user']}"
     print(f"guidesim: serving {scenario.name} at {url}  (Ctrl-C to stop)", flush=True)
@@ -174,6 +175,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="X,Y,Z",
         help="where the mouse's spring holds the tool: tool frame, metres from the TCP "
         "(default 0,0,-0.08: on the tool body, above the tip)",
+    )
+    s.add_argument(
+        "--no-shadows",
+        action="store_true",
+        help="pages start without shadows (each page's View folder can switch them): for "
+        "computers without a graphics card, where they cost most of a frame",
     )
     from app.classroom.cli import add_arguments
 

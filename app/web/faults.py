@@ -55,6 +55,7 @@ class LightClient:
         self.notifications: list[dict[str, Any]] = []
         self.markdown: dict[str, str] = {}  # uuid -> content
         self.downloads: list[tuple[str, bytes]] = []  # files sent to this page (name, bytes)
+        self.shadows: list[bool] = []  # cast_shadow of each default-lights message, in order
         self._parts: dict[str, tuple[str, int, dict[int, bytes]]] = {}
         self.frames = 0
         self.closed = False
@@ -139,6 +140,8 @@ class LightClient:
             self.owner = str(m.get("owner", ""))
         elif typ in ("FileTransferStartDownload", "FileTransferPart"):
             self._file_message(m)
+        elif typ == "EnableLightsMessage":
+            self.shadows.append(bool(m.get("cast_shadow")))
         props = m.get("props")
         if "uuid" in m and isinstance(props, dict):
             if typ != "GuiUpdateMessage" and "label" in props:

@@ -46,6 +46,7 @@ class WebApp:
         admittance: str = "paper",
         seed: int = 0,
         env_map: bool = True,
+        shadows: bool = True,
         data_dir: str | None = None,
         hand_at: tuple[float, float, float] = HAND_AT_TCP,
         realism: str | None = None,
@@ -67,7 +68,7 @@ class WebApp:
         # never the simulation, so they do not go through the sim thread's queue.
         self.ui_commands: queue.SimpleQueue = queue.SimpleQueue()
         self.hud = Hud(self.server)
-        self.view = ViewControl(self.server, self.ui_commands.put)
+        self.view = ViewControl(self.server, self.ui_commands.put, shadows)
         self.lessons = self._lessons_panel(data_dir)
         self.scene = SceneView(
             self.server, self.engine.sim.plant.visual_model, scenario.path, env_map=env_map

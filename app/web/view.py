@@ -5,6 +5,12 @@ publisher thread executes them (:meth:`ViewControl.handle`) and moves the follow
 (:meth:`ViewControl.update`). A new browser and a change of path or scenario queue a framing
 of every browser (``changing path or scenario re-frames``). The camera is per browser
 (viser's ``client.camera``), so one teacher's zoom never moves another's view.
+
+The folder's "Shadows" box (:class:`ShadowSwitch`) switches the shadows the default lights
+cast. In software WebGL (a computer without a graphics card, a virtual machine, headless
+Chromium) drawing the shadow map is much of a frame: one page of the default scene in
+Debian's Chromium on a 2-core machine draws 2.3-3.7 frames/s with shadows and 4.7-6.3
+without (``python scripts/page_fps_bench.py``).
 """
 
 from __future__ import annotations
@@ -25,6 +31,11 @@ TOOL_TOP_M = np.array([0.0, 0.0, 0.08])  # the tool body above the TCP, framed t
 CONNECT_REFRAME_S = (0.5, 1.5, 3.0)  # a new browser is framed again after these [s]: it
 # may still be setting up its canvas and camera when the first framing arrives
 DEFAULT_CANVAS = (1280, 800)  # before a browser has reported its canvas size [px]
+SHADOWS_LABEL = "Shadows"
+SHADOWS_HINT = (
+    "The robot's shadow on the floor. Switch it off if the page is slow: without a graphics "
+    "card (software rendering) it draws about twice as many frames per second."
+)
 
 
 @dataclass(frozen=True)
@@ -47,10 +58,31 @@ def path_points(path: Path, n: int = FRAME_SAMPLES) -> np.ndarray:
     return np.array([path.position(s) for s in np.linspace(0.0, 1.0, n)])
 
 
+class ShadowSwitch:
+    """The "Shadows" checkbox of one GUI and the default lights of one scene (viser's
+    ``server.gui``/``server.scene`` for every page, or a ``client``'s for one page).
+
+    The checkbox's callback only records the wish; :meth:`apply`, called by the publisher,
+    sends the lights when the wish changed."""
+
+    def __init__(self, gui: Any, scene: Any, on: bool = True) -> None:
+        self.scene = scene
+        self.wanted = bool(on)
+        self._sent: bool | None = None
+        self.box = gui.add_checkbox(SHADOWS_LABEL, initial_value=self.wanted, hint=SHADOWS_HINT)
+        self.box.on_update(lambda e: setattr(self, "wanted", bool(self.box.value)))
+        self.apply()
+
+    def apply(self) -> None:
+        if self.wanted != self._sent:
+            self._sent = self.wanted
+            self.scene.configure_default_lights(True, cast_shadow=self.wanted)
+
+
 class ViewControl:
     """The "View" folder and the per-browser camera state (publisher thread)."""
 
-    def __init__(self, server: Any, ui_put: Callable[[Any], None]) -> None:
+    def __init__(self, server: Any, ui_put: Callable[[Any], None], shadows: bool = True) -> None:
         self.server = server
         self.following: set[int] = set()
         self._reframe: list[tuple[float, int]] = []  # (wall time, client id) to frame again
@@ -67,6 +99,7 @@ class ViewControl:
                 hint="Switches a camera that keeps the tool in the middle of your view as it "
                 "moves; you can still orbit and zoom. Click again to stop following.",
             )
+            self.shadows = ShadowSwitch(gui, server.scene, shadows)  # every page's
         self.frame_btn.on_click(lambda e: ui_put(FramePath(e.client_id)))
         self.follow_btn.on_click(
             lambda e: ui_put(FollowTool(e.client_id)) if e.client_id is not None else None
@@ -121,7 +154,8 @@ class ViewControl:
 
     def update(self, tcp: np.ndarray) -> None:
         """Follow cameras: shift each so it looks at the tool, keeping its orbit offset;
-        queue the repeated framings of new browsers that are due."""
+        queue the repeated framings of new browsers that are due; the shadows switched."""
+        self.shadows.apply()
         if self._reframe:
             now = time.monotonic()
             due = [cid for t, cid in self._reframe if t <= now]

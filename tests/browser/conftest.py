@@ -43,7 +43,10 @@ def web_app(chromium_path: str):  # type: ignore[no-untyped-def]
     from app.scenario import load_scenario
     from app.web.server import WebApp
 
-    app = WebApp(load_scenario("helix-cvf"), port=free_port(), env_map=False).start()
+    # no shadows: in software WebGL they cost most of a frame (app/web/view.py); one test
+    # switches them on with the View folder
+    app = WebApp(load_scenario("helix-cvf"), port=free_port(), env_map=False, shadows=False)
+    app.start()
     yield app
     app.stop()
 

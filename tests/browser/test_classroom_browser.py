@@ -36,6 +36,7 @@ def classroom(chromium_path: str, tmp_path_factory: pytest.TempPathFactory):  # 
         port=free_port(),
         workers=1,
         data_dir=str(tmp_path_factory.mktemp("data") / "paths"),
+        shadows=False,  # three software-rendered pages: shadows would cost most of each frame
     ).start()
     yield app
     app.stop()

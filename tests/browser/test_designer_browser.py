@@ -27,7 +27,9 @@ def web_app(chromium_path: str, tmp_path_factory):  # type: ignore[no-untyped-de
     from app.web.server import WebApp
 
     data = tmp_path_factory.mktemp("guidesim") / "paths"
-    app = WebApp(load_scenario("helix-cvf"), port=free_port(), env_map=False, data_dir=data)
+    app = WebApp(
+        load_scenario("helix-cvf"), port=free_port(), env_map=False, shadows=False, data_dir=data
+    )
     yield app.start()
     app.stop()
 

@@ -26,7 +26,9 @@ def web_app(chromium_path: str, tmp_path_factory):  # type: ignore[no-untyped-de
 
     resolve_inner(SPEC)  # what `guidesim serve --inner FILE.py:Class` does first
     data = tmp_path_factory.mktemp("guidesim") / "paths"
-    app = WebApp(load_scenario("helix-cvf"), port=free_port(), env_map=False, data_dir=data)
+    app = WebApp(
+        load_scenario("helix-cvf"), port=free_port(), env_map=False, shadows=False, data_dir=data
+    )
     yield app.start()
     app.stop()
 

@@ -101,11 +101,16 @@ def test_default_view_frames_path_and_tool(page, web_app) -> None:  # type: igno
 
 def test_frame_button_at_1920x1080_and_a_new_scenario_reframes(page, web_app) -> None:  # type: ignore[no-untyped-def]
     client = the_client(web_app)
+    # paused: the tool the check projects is the tool the button framed (the helix-cvf robot
+    # moves several cm in the seconds the browser takes to apply and report the camera)
+    web_app.put(cmd.Pause())
+    wait_until(lambda: not web_app.snapshot.playing, what="paused")
     page.set_viewport_size({"width": 1920, "height": 1080})
     wait_until(lambda: client.camera.image_width == 1920, what="browser reports 1920 px")
     page.get_by_role("button", name="Frame the path").click()
     time.sleep(2.0)
     check_framed(web_app, page, "Frame the path")
+    web_app.put(cmd.Play())
     page.set_viewport_size({"width": 1280, "height": 800})
     wait_until(lambda: client.camera.image_width == 1280, what="browser reports 1280 px")
     web_app.put(cmd.LoadScenario("linear"))
@@ -201,6 +206,47 @@ def side_view(tcp: np.ndarray, R: np.ndarray) -> np.ndarray:
     if side[:2] @ tcp[:2] < 0:  # away from the base at the origin
         side = -side
     return tcp + 0.45 * side + 0.25 * z
+
+
+def canvas_picture(page) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """(h, w, 3) pixels [0..1] of the canvas left of the panel and above the HUD."""
+    import io
+
+    import matplotlib.image
+
+    from app.web.framing import HUD_PX
+
+    cdp = page.context.new_cdp_session(page)
+    data = cdp.send("Page.captureScreenshot", {"format": "png"})["data"]
+    cdp.detach()
+    img = matplotlib.image.imread(io.BytesIO(base64.b64decode(data)), format="png")
+    return img[: int(img.shape[0] - HUD_PX), : int(panel_left(page)), :3]
+
+
+def test_shadows_box_draws_the_robots_shadow(page, web_app) -> None:  # type: ignore[no-untyped-def]
+    """The View folder's Shadows box (off in this fixture): ticked, the robot's shadow appears
+    on the floor and the picture changes; unticked, it is the first picture again. The robot
+    is paused, so only the shadow can change the picture."""
+    box = page.get_by_label("Shadows", exact=True)
+    assert not box.is_checked()
+    web_app.put(cmd.Pause())
+    wait_until(lambda: not web_app.snapshot.playing, what="paused")
+    time.sleep(2.0)
+    before = canvas_picture(page)
+    box.check()
+    wait_until(lambda: web_app.view.shadows._sent is True, what="shadows sent")
+    time.sleep(3.0)  # a few frames (software WebGL draws ~2 a second with shadows)
+    shadowed = canvas_picture(page)
+    box.uncheck()
+    wait_until(lambda: web_app.view.shadows._sent is False, what="shadows off sent")
+    time.sleep(2.0)
+    after = canvas_picture(page)
+    web_app.put(cmd.Play())
+    darker = float(np.mean(before.sum(axis=2) - shadowed.sum(axis=2) > 0.15))
+    back = float(np.mean(np.abs(before - after).sum(axis=2) > 0.15))
+    print(f"shadows: {darker:.4f} of the canvas darker with them, {back:.4f} changed after")
+    assert darker > 0.002, f"ticking Shadows darkened only {darker:.4f} of the canvas"
+    assert back < 0.2 * darker, f"unticked, {back:.4f} of the canvas still differs"
 
 
 def test_every_control_has_a_hint(page, web_app) -> None:  # type: ignore[no-untyped-def]
