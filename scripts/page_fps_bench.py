@@ -18,18 +18,17 @@ import time
 
 def chromium_cpu_s() -> float:
     """CPU seconds (user + system) of every running Chromium process."""
-    total = 0
+    from app.classroom.bench import process_cpu_s
+
+    total = 0.0
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
             with open(f"/proc/{pid}/cmdline", "rb") as f:
-                if b"chrom" not in f.read():
-                    continue
-            with open(f"/proc/{pid}/stat") as f:
-                fields = f.read().rsplit(")", 1)[1].split()
-            total += int(fields[11]) + int(fields[12])
+                if b"chrom" in f.read():
+                    total += process_cpu_s(int(pid))
         except OSError:
             continue  # the process ended meanwhile
-    return total / os.sysconf("SC_CLK_TCK")
+    return total
 
 
 COUNT_FRAMES = (

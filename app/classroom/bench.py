@@ -30,7 +30,7 @@ PUSH_RADIUS_M = 0.03  # the pushing clients' gizmo circles the TCP at this radiu
 PUSH_PERIOD_S = 4.0
 
 
-def _cpu_s(pid: int) -> float:
+def process_cpu_s(pid: int) -> float:
     """User + system CPU time of process ``pid`` [s] (from /proc)."""
     with open(f"/proc/{pid}/stat") as fh:
         fields = fh.read().rpartition(")")[2].split()
@@ -139,7 +139,7 @@ def run_classroom_bench(
 
         def sample() -> tuple[float, list[tuple[int, float]], list[float], list[float]]:
             ticks = [(app.hub.sessions[s].ticks, app.hub.sessions[s].run_wall_s) for s in seats]
-            cpu = [_cpu_s(p) for p in pids]
+            cpu = [process_cpu_s(p) for p in pids]
             return time.perf_counter(), ticks, cpu, list(app.hub.worker_cpu_s)
 
         msg = parent.recv()

@@ -74,7 +74,7 @@ def cmd_classroom(args: argparse.Namespace) -> int:
         grace_s=args.grace,
         workers=args.workers,
         data_dir=args.data_dir,
-        shadows=not getattr(args, "no_shadows", False),
+        shadows=not args.no_shadows,
     ).start()
     urls = app.urls()
     print(

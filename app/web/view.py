@@ -9,8 +9,8 @@ of every browser (``changing path or scenario re-frames``). The camera is per br
 The folder's "Shadows" box (:class:`ShadowSwitch`) switches the shadows the default lights
 cast. In software WebGL (a computer without a graphics card, a virtual machine, headless
 Chromium) drawing the shadow map is much of a frame: one page of the default scene in
-Debian's Chromium on a 2-core machine draws 2.3-3.7 frames/s with shadows and 4.7-6.3
-without (``python scripts/page_fps_bench.py``).
+Debian's Chromium on a 2-core machine draws 1.8-3.7 frames/s with shadows and 3.7-6.3
+without (``python scripts/page_fps_bench.py``, four runs).
 """
 
 from __future__ import annotations

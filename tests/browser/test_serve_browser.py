@@ -29,11 +29,17 @@ def wait_until(pred: Callable[[], bool], timeout: float = 20.0, what: str = "") 
     raise AssertionError(f"timed out waiting for {what or pred}")
 
 
-def screenshot(page, path: Path) -> None:  # type: ignore[no-untyped-def]
-    """CDP capture: Playwright's own screenshot waits on web fonts, which never load offline."""
+def screenshot_png(page) -> bytes:  # type: ignore[no-untyped-def]
+    """The page as PNG bytes, by CDP: Playwright's own screenshot waits on web fonts, which
+    never load offline."""
     cdp = page.context.new_cdp_session(page)
     data = cdp.send("Page.captureScreenshot", {"format": "png"})["data"]
-    path.write_bytes(base64.b64decode(data))
+    cdp.detach()  # a CDP session left attached stalls Playwright's later clicks
+    return base64.b64decode(data)
+
+
+def screenshot(page, path: Path) -> None:  # type: ignore[no-untyped-def]
+    path.write_bytes(screenshot_png(page))
 
 
 def the_client(web_app):  # type: ignore[no-untyped-def]

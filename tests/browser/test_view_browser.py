@@ -7,7 +7,6 @@ orientation, vertical field of view), not the framing code's own numbers."""
 
 from __future__ import annotations
 
-import base64
 import os
 import time
 
@@ -20,6 +19,7 @@ from tests.browser.test_serve_browser import (
     REPO,
     _drag,
     project,
+    screenshot_png,
     the_client,
     wait_until,
 )
@@ -85,10 +85,7 @@ def docs_screenshot(page, name: str) -> None:  # type: ignore[no-untyped-def]
     hide = "document.querySelectorAll('.mantine-Notification-root')"
     page.evaluate(f"() => {hide}.forEach(e => e.style.visibility = 'hidden')")
     time.sleep(0.5)
-    cdp = page.context.new_cdp_session(page)
-    data = cdp.send("Page.captureScreenshot", {"format": "png"})["data"]
-    cdp.detach()  # a CDP session left attached stalls Playwright's later clicks
-    (REPO / "docs" / name).write_bytes(base64.b64decode(data))
+    (REPO / "docs" / name).write_bytes(screenshot_png(page))
     page.evaluate(f"() => {hide}.forEach(e => e.style.visibility = '')")
 
 
@@ -216,10 +213,7 @@ def canvas_picture(page) -> np.ndarray:  # type: ignore[no-untyped-def]
 
     from app.web.framing import HUD_PX
 
-    cdp = page.context.new_cdp_session(page)
-    data = cdp.send("Page.captureScreenshot", {"format": "png"})["data"]
-    cdp.detach()
-    img = matplotlib.image.imread(io.BytesIO(base64.b64decode(data)), format="png")
+    img = matplotlib.image.imread(io.BytesIO(screenshot_png(page)), format="png")
     return img[: int(img.shape[0] - HUD_PX), : int(panel_left(page)), :3]
 
 
