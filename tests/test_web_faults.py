@@ -129,9 +129,10 @@ def test_disconnect_mid_drag_releases_push_within_a_refresh(app: WebApp) -> None
         t0 = time.perf_counter()
         await a.abort()  # TCP gone, no close handshake
         dt = await wait_for(lambda: not app.engine.sim.extra_push.any(), 2.0)
+        released = time.perf_counter()  # before closing b: its close handshake is not the release
         assert dt is not None
         await b.close()
-        return time.perf_counter() - t0
+        return released - t0
 
     dt = run(main())
     print(f"push released {dt * 1e3:.1f} ms after the TCP connection dropped")
