@@ -46,6 +46,21 @@ def fmt(value: Any) -> Any:
     return value
 
 
+def on_client_value(handle: Any, act: Callable[[Any, viser.GuiEvent], None]) -> None:
+    """Call ``act(value, event)`` when a client changes ``handle``, with the value that client
+    sent. A plain ``def`` callback runs later in Viser's thread pool and reads
+    ``handle.value`` then, by which time the publisher may have set the handle again to the
+    value still in force (a sync after the previous change): the client's value was lost.
+    An ``async`` one runs in Viser's event loop right after Viser stored the value (its
+    documented way to avoid such races), so ``act`` must not block (it enqueues)."""
+
+    async def changed(e: viser.GuiEvent) -> None:
+        if e.client is not None:  # None: set by the server itself (a reset or a sync)
+            act(handle.value, e)
+
+    handle.on_update(changed)
+
+
 class Panel:
     """All GUI folders; ``put`` enqueues a command for the sim thread."""
 
@@ -109,12 +124,9 @@ class Panel:
     # -- widget factories ----------------------------------------------------------------
     def _bind(self, key: str, handle: viser.GuiInputHandle) -> None:
         self.widgets[key] = handle
-
-        @handle.on_update
-        def _(e: viser.GuiEvent) -> None:
-            if e.client is None:  # set by the server itself (a reset or a sync)
-                return
-            self.put(cmd.SetSettings({key: handle.value}, e.client_id))
+        on_client_value(
+            handle, lambda value, e: self.put(cmd.SetSettings({key: value}, e.client_id))
+        )
 
     def _widgets(self, folder: gain_folders.Folder) -> None:
         """One widget per declared setting of ``folder`` (label, range, step, hint)."""
